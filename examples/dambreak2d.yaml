@@ -11,7 +11,7 @@ sph:
   dp: 0.00365            # 80 particles across the column height
   h_factor: 1.3
   av_alpha: 0.1
-  cfl: 0.25
+  cfl: 0.5
   end_time: 0.4          # T = t sqrt(2g/L) = 4.6
   output_interval: 0.01
   output_dir: output/dambreak2d

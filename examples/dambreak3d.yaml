@@ -8,7 +8,7 @@ sph:
   dp: 0.0073             # 40 particles across the column height
   h_factor: 1.3
   av_alpha: 0.1
-  cfl: 0.25
+  cfl: 0.5
   end_time: 0.3
   output_interval: 0.02
   output_dir: output/dambreak3d

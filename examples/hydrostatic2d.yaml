@@ -9,7 +9,7 @@ sph:
   dp: 0.01
   h_factor: 1.3
   av_alpha: 0.1
-  cfl: 0.25
+  cfl: 0.5
   damping_coefficient: 100    # 1/s: a relaxation time 0.01 s, 1/3 of an acoustic transit time
   damping_end_time: 1.0
   end_time: 1.0

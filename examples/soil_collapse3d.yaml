@@ -14,7 +14,7 @@ sph:
   av_alpha: 0.1
   av_beta: 0.1
   delta: 0
-  cfl: 0.25
+  cfl: 0.5
   end_time: 1.0
   output_interval: 0.05
   output_dir: output/soil_collapse3d

@@ -84,6 +84,31 @@ typedef struct {
 PETSC_EXTERN PetscErrorCode SPHComputeDeposit(SPH, PetscReal, PetscReal, SPHDeposit *);
 PETSC_EXTERN PetscErrorCode SPHDepositDestroy(SPHDeposit *);
 
+/* Failure line of a soil collapse: per row of height dx above the floor, the smallest x of soil
+   particles with equivalent plastic strain > eps (x[r] = NaN: none), and the angle of the line
+   fitted between 10% and 80% of the soil's height (NaN: too few rows). */
+typedef struct {
+  PetscReal  dx, eps, floor;
+  PetscInt   nrow;
+  PetscReal *x;
+  PetscReal  angle_deg;
+} SPHFailureLine;
+PETSC_EXTERN PetscErrorCode SPHComputeFailureLine(SPH, PetscReal, PetscReal, SPHFailureLine *);
+PETSC_EXTERN PetscErrorCode SPHFailureLineDestroy(SPHFailureLine *);
+
+/* Probe (-sph_probe x,y[,z]): the moving particle nearest the point at set-up, followed by id. n
+   samples (t, u_x, u_y, u_z) of its displacement from its set-up position: one after set-up and one
+   per step. data is owned by the solver. */
+PETSC_EXTERN PetscErrorCode SPHGetProbe(SPH, PetscInt64 *, PetscReal[3], PetscInt *, const PetscReal **);
+
+/* A sampled oscillation y(t) (n samples, y[k * stride]) reduced to its period, mean and amplitude
+   from its extrema (see src/sph/probe.cpp); e.g. a cantilever tip under gravity switched on. */
+typedef struct {
+  PetscInt  nmax, nmin;          /* extrema found */
+  PetscReal period, mean, amplitude, first_extremum_time;
+} SPHOscillation;
+PETSC_EXTERN PetscErrorCode SPHAnalyzeOscillation(PetscInt, const PetscReal[], const PetscReal[], PetscInt, SPHOscillation *);
+
 /* Particle access: a pointer to the owned particles' values of one output field
    ("position", "velocity", "density", "pressure", "mass", "h", "id", "body",
    "kind" (0 fluid, 1 wall), "rank").

@@ -379,6 +379,31 @@ inline Mat3 ReturnToYieldSurface(const Mat3 &sigma, const DruckerPragerParams &d
   return ReturnToYieldSurface(sigma, dp, kind);
 }
 
+/* The same return on a Voigt array, in place and without building tensors: the solver applies it
+   to every soil particle after every stress update, and most states are inside the cone, where
+   only I1 and J2 are needed. Gives the tensor version's result (tests/unit/test_solid.cpp). */
+inline ReturnKind ReturnToYieldSurfaceVoigt(double v[6], const DruckerPragerParams &dp)
+{
+  ReturnKind kind = ReturnKind::None;
+  double     I1   = v[0] + v[1] + v[2];
+  const double m  = I1 / 3.0;
+  double     s[6] = {v[0] - m, v[1] - m, v[2] - m, v[3], v[4], v[5]};
+  if (dp.alpha_phi > 0.0 && -dp.alpha_phi * I1 + dp.k_c < 0.0) {
+    kind = ReturnKind::TensionCracked;
+    I1   = dp.k_c / dp.alpha_phi;
+  }
+  const double q   = std::sqrt(0.5 * (s[0] * s[0] + s[1] * s[1] + s[2] * s[2]) + s[3] * s[3] + s[4] * s[4] + s[5] * s[5]);
+  const double lim = -dp.alpha_phi * I1 + dp.k_c;
+  if (lim < q) {
+    if (kind == ReturnKind::None) kind = ReturnKind::Scaled;
+    const double f = lim > 0.0 ? lim / q : 0.0;
+    for (double &c : s) c *= f;
+  }
+  if (kind == ReturnKind::None) return kind;
+  for (int c = 0; c < 6; c++) v[c] = s[c] + (c < 3 ? I1 / 3.0 : 0.0);
+  return kind;
+}
+
 /* ---------------------------------------------------------------------------------------------
    Symmetric 3x3 eigen-decomposition A = Q diag(w) Q^T, after Kopp (2008)'s hybrid method, written
    from the mathematics:

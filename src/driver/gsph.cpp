@@ -3,7 +3,7 @@
 
      gsph -options_file_yaml case.yaml [-sph_... overrides] [-help] [-log_view]
 
-   With no case (no -sph_bodies anywhere) it runs the default case, examples/default.yaml.
+   With no case (no -sph_bodies anywhere) it runs the default case, examples/aluminium_bars2d.yaml.
    Errors print one line "gsph: error: ..." and exit with status 1 (-gsph_traceback for PETSc's
    full traceback instead). The YAML case files are read here, after PetscInitialize, so that a file
    that is missing or does not parse gets the same one-line error; the command line is inserted
@@ -20,7 +20,7 @@ static const char help[] = "GSPH: smoothed particle hydrodynamics for soil and o
 
 static PetscErrorCode FindDefaultCase(char path[], size_t len, PetscBool *found)
 {
-  const char *candidates[] = {GSPH_INSTALL_EXAMPLES_DIR "/default.yaml", GSPH_SOURCE_EXAMPLES_DIR "/default.yaml"};
+  const char *candidates[] = {GSPH_INSTALL_EXAMPLES_DIR "/aluminium_bars2d.yaml", GSPH_SOURCE_EXAMPLES_DIR "/aluminium_bars2d.yaml"};
   const char *env          = getenv("GSPH_EXAMPLES_DIR");
 
   PetscFunctionBeginUser;
@@ -72,7 +72,7 @@ static PetscErrorCode Run(int argc, char **argv, const std::vector<std::string> 
     char      file[PETSC_MAX_PATH_LEN];
     PetscBool found;
     PetscCall(FindDefaultCase(file, sizeof(file), &found));
-    PetscCheck(found, PETSC_COMM_WORLD, PETSC_ERR_FILE_OPEN, "no case given (-options_file_yaml FILE) and the default case examples/default.yaml was not found (set GSPH_EXAMPLES_DIR)");
+    PetscCheck(found, PETSC_COMM_WORLD, PETSC_ERR_FILE_OPEN, "no case given (-options_file_yaml FILE) and the default case examples/aluminium_bars2d.yaml was not found (set GSPH_EXAMPLES_DIR)");
     PetscCall(PetscPrintf(PETSC_COMM_WORLD, "gsph: no case given, running the default case %s\n", file));
     PetscCall(InsertCase(file, cmdline));
   }

@@ -34,9 +34,7 @@ static inline void SPHSolidReturn(const SPHBodyParams *b, PetscReal sig[6])
 {
   using namespace gsph::solid;
   if (b->model != SPH_MODEL_DRUCKERPRAGER) return;
-  const Mat3 S = ReturnToYieldSurface(ToTensor(Eigen::Map<const Voigt6>(sig)), SPHDruckerPrager(b));
-  Eigen::Map<Voigt6> ms(sig);
-  ms = FromTensor(S);
+  ReturnToYieldSurfaceVoigt(sig, SPHDruckerPrager(b));
 }
 
 #endif

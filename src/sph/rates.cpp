@@ -56,12 +56,13 @@ static void PackNeighbourData(SPH sph, PetscBool stress)
   }
 }
 
-template <class Kernel, int DIM>
+template <class Kernel, int DIM, int PHASE>
 static void FluidRates(SPH sph, const Kernel K, PetscReal t, PetscReal *F, PetscReal *amax_out, PetscInt64 *pairs_out)
 {
   const PetscInt       bs = sph->bs, n = sph->nown;
   const PetscReal     *Q  = sph->Q.data();
   const PetscInt      *B = sph->B.data(), *off = sph->nbr_off.data(), *nb = sph->nbr_idx.data();
+  PetscReal           *Fk = sph->Fk.data();
   const SPHBodyParams *bp = sph->bparams;
   const PetscReal      kappa2 = sph->kernel.kappa * sph->kernel.kappa, alpha = sph->av_alpha, beta = sph->av_beta;
   const PetscReal      damp = (t < sph->damping_end) ? sph->damping_coeff : 0.0, delta = sph->delta;
@@ -74,11 +75,9 @@ static void FluidRates(SPH sph, const Kernel K, PetscReal t, PetscReal *F, Petsc
     const PetscReal     *qi = Q + (size_t)i * Q_STRIDE;
     PetscReal           *fi = F + (size_t)i * bs;
     const SPHBodyParams *bi = &bp[B[i]];
-    for (PetscInt d = 0; d < DIM; d++) fi[d] = qi[Q_V + d];
-    if (bi->kind != SPH_BODY_FLUID) {
-      for (PetscInt d = DIM; d < bs; d++) fi[d] = 0.0;
-      continue;
-    }
+    for (PetscInt d = 0; d < DIM; d++) fi[d] = (PHASE == SPH_RATES_KICK) ? 0.0 : qi[Q_V + d];
+    for (PetscInt d = DIM; d < bs; d++) fi[d] = 0.0;
+    if (bi->kind != SPH_BODY_FLUID) continue;
     const PetscReal rhoi = qi[Q_RHO], pri = qi[Q_PR], ci = qi[Q_C], hi = qi[Q_H];
     const PetscReal dcoef = bi->rho0 / (bi->c0 * bi->c0);
     PetscReal       acc[3] = {0, 0, 0}, drho = 0;
@@ -90,39 +89,96 @@ static void FluidRates(SPH sph, const Kernel K, PetscReal t, PetscReal *F, Petsc
         r2 += r[d] * r[d];
       }
       const PetscReal hij = 0.5 * (hi + qj[Q_H]);
-      if (r2 >= kappa2 * hij * hij) continue;
-      pairs++;
-      const PetscReal Fij = K.F(PetscSqrtReal(r2), hij), mj = qj[Q_M], rhoj = qj[Q_RHO];
-      PetscReal       vr = 0, ver = 0;
+      PetscReal       Fij;
+      if (PHASE == SPH_RATES_DRIFT_CACHED) { /* positions unchanged since the kick: reuse its kernel values */
+        Fij = Fk[k];
+        if (Fij == 0.0) continue;
+      } else {
+        if (r2 >= kappa2 * hij * hij) {
+          if (PHASE == SPH_RATES_KICK) Fk[k] = 0.0;
+          continue;
+        }
+        pairs++;
+        Fij = K.F(PetscSqrtReal(r2), hij);
+        if (PHASE == SPH_RATES_KICK) Fk[k] = Fij;
+      }
+      const PetscReal mj = qj[Q_M], rhoj = qj[Q_RHO];
+      if (PHASE != SPH_RATES_KICK) {
+        PetscReal vr = 0;
+        for (PetscInt d = 0; d < DIM; d++) vr += (qi[Q_V + d] - qj[Q_V + d]) * r[d];
+        drho += mj * vr * Fij;
+        if (delta > 0 && qj[Q_KIND] == (PetscReal)SPH_BODY_FLUID) {
+          PetscReal gx = 0;
+          for (PetscInt d = 0; d < DIM; d++) gx -= g[d] * r[d]; /* g.(x_j - x_i) */
+          drho += delta * hij * 0.5 * (ci + qj[Q_C]) * (mj / rhoj) * (-2.0 * Fij) * ((rhoj - rhoi) - dcoef * gx);
+        }
+      }
+      if (PHASE == SPH_RATES_ALL || PHASE == SPH_RATES_KICK) {
+        PetscReal ver = 0;
+        for (PetscInt d = 0; d < DIM; d++) ver += (qi[Q_V + d] - qj[Q_VE + d]) * r[d];
+        PetscReal pt = pri + qj[Q_PR];
+        if (ver < 0) {
+          const PetscReal mu = hij * ver / (r2 + 0.01 * hij * hij);
+          pt += (-alpha * 0.5 * (ci + qj[Q_C]) * mu + beta * mu * mu) / (0.5 * (rhoi + rhoj));
+        }
+        const PetscReal s = -mj * pt * Fij;
+        for (PetscInt d = 0; d < DIM; d++) acc[d] += s * r[d];
+      }
+    }
+    if (PHASE == SPH_RATES_ALL || PHASE == SPH_RATES_KICK) {
+      PetscReal a2 = 0;
       for (PetscInt d = 0; d < DIM; d++) {
-        vr += (qi[Q_V + d] - qj[Q_V + d]) * r[d];
-        ver += (qi[Q_V + d] - qj[Q_VE + d]) * r[d];
+        acc[d] += g[d] - damp * qi[Q_V + d];
+        fi[DIM + d] = acc[d];
+        a2 += acc[d] * acc[d];
       }
-      drho += mj * vr * Fij;
-      if (delta > 0 && qj[Q_KIND] == (PetscReal)SPH_BODY_FLUID) {
-        PetscReal gx = 0;
-        for (PetscInt d = 0; d < DIM; d++) gx -= g[d] * r[d]; /* g.(x_j - x_i) */
-        drho += delta * hij * 0.5 * (ci + qj[Q_C]) * (mj / rhoj) * (-2.0 * Fij) * ((rhoj - rhoi) - dcoef * gx);
-      }
-      PetscReal pt = pri + qj[Q_PR];
-      if (ver < 0) {
-        const PetscReal mu = hij * ver / (r2 + 0.01 * hij * hij);
-        pt += (-alpha * 0.5 * (ci + qj[Q_C]) * mu + beta * mu * mu) / (0.5 * (rhoi + rhoj));
-      }
-      const PetscReal s = -mj * pt * Fij;
-      for (PetscInt d = 0; d < DIM; d++) acc[d] += s * r[d];
+      amax = PetscMax(amax, a2);
     }
-    PetscReal a2 = 0;
-    for (PetscInt d = 0; d < DIM; d++) {
-      acc[d] += g[d] - damp * qi[Q_V + d];
-      fi[DIM + d] = acc[d];
-      a2 += acc[d] * acc[d];
-    }
-    fi[2 * DIM] = drho;
-    amax        = PetscMax(amax, a2);
+    if (PHASE != SPH_RATES_KICK) fi[2 * DIM] = drho;
   }
   *amax_out  = PetscSqrtReal(amax);
   *pairs_out = pairs;
+}
+
+/* Kernel gradient correction of the velocity gradient (Randles & Libersky 1996, CMAME 139:375;
+   Bonet & Lok 1999, CMAME 180:97): with G = sum_j V_j (x_j - x_i) (x) grad_i W_ij, which is I where
+   the support is full, the corrected gradient G^-1 grad W reproduces linear velocity fields exactly,
+   also at free surfaces, where the plain sum underestimates the strain rate (a cantilever is then too
+   soft). L = L_raw G^-1. Left uncorrected where G is far from I (det G < 0.1: a particle with
+   few neighbours, e.g. a splash), where the inverse would amplify noise. */
+template <int DIM>
+static inline void CorrectGradient(const PetscReal G[3][3], PetscReal L[3][3])
+{
+  PetscReal Gi[3][3];
+  if (DIM == 2) {
+    const PetscReal det = G[0][0] * G[1][1] - G[0][1] * G[1][0];
+    if (!(det > 0.1)) return;
+    Gi[0][0] = G[1][1] / det;
+    Gi[0][1] = -G[0][1] / det;
+    Gi[1][0] = -G[1][0] / det;
+    Gi[1][1] = G[0][0] / det;
+  } else {
+    const PetscReal c00 = G[1][1] * G[2][2] - G[1][2] * G[2][1], c01 = G[1][2] * G[2][0] - G[1][0] * G[2][2], c02 = G[1][0] * G[2][1] - G[1][1] * G[2][0];
+    const PetscReal det = G[0][0] * c00 + G[0][1] * c01 + G[0][2] * c02;
+    if (!(det > 0.1)) return;
+    Gi[0][0] = c00 / det;
+    Gi[1][0] = c01 / det;
+    Gi[2][0] = c02 / det;
+    Gi[0][1] = (G[0][2] * G[2][1] - G[0][1] * G[2][2]) / det;
+    Gi[1][1] = (G[0][0] * G[2][2] - G[0][2] * G[2][0]) / det;
+    Gi[2][1] = (G[0][1] * G[2][0] - G[0][0] * G[2][1]) / det;
+    Gi[0][2] = (G[0][1] * G[1][2] - G[0][2] * G[1][1]) / det;
+    Gi[1][2] = (G[0][2] * G[1][0] - G[0][0] * G[1][2]) / det;
+    Gi[2][2] = (G[0][0] * G[1][1] - G[0][1] * G[1][0]) / det;
+  }
+  PetscReal Lc[3][3];
+  for (PetscInt a = 0; a < DIM; a++)
+    for (PetscInt b = 0; b < DIM; b++) {
+      Lc[a][b] = 0;
+      for (PetscInt c = 0; c < DIM; c++) Lc[a][b] += L[a][c] * Gi[c][b];
+    }
+  for (PetscInt a = 0; a < DIM; a++)
+    for (PetscInt b = 0; b < DIM; b++) L[a][b] = Lc[a][b];
 }
 
 /* Solids (Bui et al. 2008): the same pair sums with the full stress tensor, and the velocity
@@ -132,17 +188,25 @@ static void FluidRates(SPH sph, const Kernel K, PetscReal t, PetscReal *F, Petsc
      d sigma/dt = constitutive(sigma_i, L_i)  (Hooke + Jaumann, or Drucker-Prager, src/material/solidmodel.h)
      d eps/dt   = (L + L^T)/2,  d eps_p/dt = equivalent plastic strain rate.
    Neighbours are seen through their packed record: walls with their extrapolated stress and the
-   no-slip velocity (the rough floor), fluids with -p I. */
-template <class Kernel, int DIM>
+   no-slip velocity (the rough floor), fluids with -p I.
+   Artificial viscosity in solids (-sph_av_expansion, default on): the linear term -alpha c mu acts
+   on separating pairs as well as on approaching ones, so that it is a viscosity (a Kelvin-Voigt
+   damping of the particle-scale elastic oscillations) rather than a shock switch; the quadratic
+   term stays compression-only. Without it, with a non-dissipative integrator, those oscillations
+   persist and fluidise a frictional soil: the aluminium-bar collapse then runs to 0.50 m instead
+   of 0.39 m (doc/validation.md); RK3's own numerical damping had hidden this. */
+template <class Kernel, int DIM, int PHASE>
 static void SolidRates(SPH sph, const Kernel K, PetscReal t, PetscReal *F, PetscReal *amax_out, PetscInt64 *pairs_out)
 {
   const PetscInt       bs = sph->bs, n = sph->nown;
   const PetscReal     *Q = sph->Q.data(), *X = sph->X.data();
   const PetscInt      *B = sph->B.data(), *off = sph->nbr_off.data(), *nb = sph->nbr_idx.data();
+  PetscReal           *Fk = sph->Fk.data();
   const SPHBodyParams *bp = sph->bparams;
   const PetscReal      kappa2 = sph->kernel.kappa * sph->kernel.kappa, alpha = sph->av_alpha, beta = sph->av_beta;
   const PetscReal      damp = (t < sph->damping_end) ? sph->damping_coeff : 0.0;
   const PetscReal      g[3] = {sph->gravity[0], sph->gravity[1], sph->gravity[2]};
+  const PetscBool      correct = sph->gradient_correction, symav = sph->av_expansion;
   /* Voigt index of the tensor component (a, b): xx yy zz xy yz xz */
   static const int     vi[3][3] = {{0, 3, 5}, {3, 1, 4}, {5, 4, 2}};
   PetscReal            amax = 0;
@@ -154,11 +218,11 @@ static void SolidRates(SPH sph, const Kernel K, PetscReal t, PetscReal *F, Petsc
     const PetscReal     *ui = X + (size_t)i * bs;
     PetscReal           *fi = F + (size_t)i * bs;
     const SPHBodyParams *bi = &bp[B[i]];
-    for (PetscInt d = 0; d < DIM; d++) fi[d] = qi[Q_V + d];
+    for (PetscInt d = 0; d < DIM; d++) fi[d] = (PHASE == SPH_RATES_KICK) ? 0.0 : qi[Q_V + d];
     for (PetscInt d = DIM; d < bs; d++) fi[d] = 0.0;
     if (bi->kind == SPH_BODY_WALL) continue;
     const PetscReal rhoi = qi[Q_RHO], ci = qi[Q_C], hi = qi[Q_H];
-    PetscReal       acc[3] = {0, 0, 0}, drho = 0, L[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
+    PetscReal       acc[3] = {0, 0, 0}, drho = 0, L[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}}, G[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
     for (PetscInt k = off[i]; k < off[i + 1]; k++) {
       const PetscReal *qj = Q + (size_t)nb[k] * Q_SSTRIDE;
       PetscReal        r[DIM], r2 = 0;
@@ -167,38 +231,61 @@ static void SolidRates(SPH sph, const Kernel K, PetscReal t, PetscReal *F, Petsc
         r2 += r[d] * r[d];
       }
       const PetscReal hij = 0.5 * (hi + qj[Q_H]);
-      if (r2 >= kappa2 * hij * hij) continue;
-      pairs++;
-      const PetscReal Fij = K.F(PetscSqrtReal(r2), hij), mj = qj[Q_M], rhoj = qj[Q_RHO], Vj = mj / rhoj;
-      PetscReal       vr = 0, ver = 0;
-      for (PetscInt a = 0; a < DIM; a++) {
-        vr += (qi[Q_V + a] - qj[Q_V + a]) * r[a];
-        ver += (qi[Q_V + a] - qj[Q_VE + a]) * r[a];
-        for (PetscInt b = 0; b < DIM; b++) L[a][b] += Vj * (qj[Q_VE + a] - qi[Q_V + a]) * r[b] * Fij;
+      PetscReal       Fij;
+      if (PHASE == SPH_RATES_DRIFT_CACHED) { /* positions unchanged since the kick: reuse its kernel values */
+        Fij = Fk[k];
+        if (Fij == 0.0) continue;
+      } else {
+        if (r2 >= kappa2 * hij * hij) {
+          if (PHASE == SPH_RATES_KICK) Fk[k] = 0.0;
+          continue;
+        }
+        pairs++;
+        Fij = K.F(PetscSqrtReal(r2), hij);
+        if (PHASE == SPH_RATES_KICK) Fk[k] = Fij;
       }
-      drho += mj * vr * Fij;
-      PetscReal Pi = 0;
-      if (ver < 0) {
-        const PetscReal mu = hij * ver / (r2 + 0.01 * hij * hij);
-        Pi = (-alpha * 0.5 * (ci + qj[Q_C]) * mu + beta * mu * mu) / (0.5 * (rhoi + rhoj));
+      const PetscReal mj = qj[Q_M], rhoj = qj[Q_RHO], Vj = mj / rhoj;
+      if (PHASE != SPH_RATES_KICK) {
+        PetscReal vr = 0;
+        for (PetscInt a = 0; a < DIM; a++) {
+          vr += (qi[Q_V + a] - qj[Q_V + a]) * r[a];
+          for (PetscInt b = 0; b < DIM; b++) {
+            L[a][b] += Vj * (qj[Q_VE + a] - qi[Q_V + a]) * r[b] * Fij;
+            if (correct) G[a][b] -= Vj * r[a] * r[b] * Fij;
+          }
+        }
+        drho += mj * vr * Fij;
       }
-      for (PetscInt a = 0; a < DIM; a++) {
-        PetscReal sr = -Pi * r[a];
-        for (PetscInt b = 0; b < DIM; b++) sr += (qi[Q_SIG + vi[a][b]] + qj[Q_SIG + vi[a][b]]) * r[b];
-        acc[a] += mj * sr * Fij;
+      if (PHASE == SPH_RATES_ALL || PHASE == SPH_RATES_KICK) {
+        PetscReal ver = 0;
+        for (PetscInt a = 0; a < DIM; a++) ver += (qi[Q_V + a] - qj[Q_VE + a]) * r[a];
+        PetscReal Pi = 0;
+        if (ver < 0 || symav) { /* solids: the linear term also damps separating pairs (a viscosity, see above) */
+          const PetscReal mu = hij * ver / (r2 + 0.01 * hij * hij);
+          Pi = (-alpha * 0.5 * (ci + qj[Q_C]) * mu + (ver < 0 ? beta * mu * mu : 0.0)) / (0.5 * (rhoi + rhoj));
+        }
+        for (PetscInt a = 0; a < DIM; a++) {
+          PetscReal sr = -Pi * r[a];
+          for (PetscInt b = 0; b < DIM; b++) sr += (qi[Q_SIG + vi[a][b]] + qj[Q_SIG + vi[a][b]]) * r[b];
+          acc[a] += mj * sr * Fij;
+        }
       }
     }
-    PetscReal a2 = 0;
-    for (PetscInt d = 0; d < DIM; d++) {
-      acc[d] += g[d] - damp * qi[Q_V + d];
-      fi[DIM + d] = acc[d];
-      a2 += acc[d] * acc[d];
+    if ((PHASE == SPH_RATES_ALL || PHASE == SPH_RATES_KICK) && !bi->fixed) {
+      PetscReal a2 = 0;
+      for (PetscInt d = 0; d < DIM; d++) {
+        acc[d] += g[d] - damp * qi[Q_V + d];
+        fi[DIM + d] = acc[d];
+        a2 += acc[d] * acc[d];
+      }
+      amax = PetscMax(amax, a2);
     }
+    if (PHASE == SPH_RATES_KICK) continue;
     fi[2 * DIM] = drho;
-    amax        = PetscMax(amax, a2);
     if (bi->kind == SPH_BODY_SOLID) {
       const PetscReal *sig = ui + SPH_SOFF(DIM);
       PetscReal        Ld[3][3];
+      if (correct) CorrectGradient<DIM>(G, L);
       for (PetscInt a = 0; a < 3; a++)
         for (PetscInt b = 0; b < 3; b++) Ld[a][b] = (a < DIM && b < DIM) ? L[a][b] : 0.0;
       SPHSolidRates(bi, sig, Ld, fi + SPH_SOFF(DIM), fi + SPH_EOFF(DIM), fi + SPH_POFF(DIM));
@@ -208,18 +295,58 @@ static void SolidRates(SPH sph, const Kernel K, PetscReal t, PetscReal *F, Petsc
   *pairs_out = pairs;
 }
 
-template <class Kernel>
-static void Rates(SPH sph, const Kernel K, PetscReal t, PetscReal *F, PetscReal *amax, PetscInt64 *pairs)
+template <class Kernel, int PHASE>
+static void RatesPhase(SPH sph, const Kernel K, PetscReal t, PetscReal *F, PetscReal *amax, PetscInt64 *pairs)
 {
   if (sph->has_solid) {
     PackNeighbourData(sph, PETSC_TRUE);
-    if (sph->dim == 2) SolidRates<Kernel, 2>(sph, K, t, F, amax, pairs);
-    else SolidRates<Kernel, 3>(sph, K, t, F, amax, pairs);
+    if (sph->dim == 2) SolidRates<Kernel, 2, PHASE>(sph, K, t, F, amax, pairs);
+    else SolidRates<Kernel, 3, PHASE>(sph, K, t, F, amax, pairs);
     return;
   }
   PackNeighbourData(sph, PETSC_FALSE);
-  if (sph->dim == 2) FluidRates<Kernel, 2>(sph, K, t, F, amax, pairs);
-  else FluidRates<Kernel, 3>(sph, K, t, F, amax, pairs);
+  if (sph->dim == 2) FluidRates<Kernel, 2, PHASE>(sph, K, t, F, amax, pairs);
+  else FluidRates<Kernel, 3, PHASE>(sph, K, t, F, amax, pairs);
+}
+
+template <class Kernel>
+static void Rates(SPH sph, const Kernel K, PetscReal t, PetscInt phase, PetscReal *F, PetscReal *amax, PetscInt64 *pairs)
+{
+  if (phase == SPH_RATES_KICK) {
+    sph->Fk.resize(sph->nbr_idx.size());
+    RatesPhase<Kernel, SPH_RATES_KICK>(sph, K, t, F, amax, pairs);
+  } else if (phase == SPH_RATES_DRIFT_CACHED) {
+    PetscCheckAbort(sph->Fk.size() == sph->nbr_idx.size(), PETSC_COMM_SELF, PETSC_ERR_PLIB, "drift after kick without the kick's kernel values");
+    RatesPhase<Kernel, SPH_RATES_DRIFT_CACHED>(sph, K, t, F, amax, pairs);
+  } else if (phase == SPH_RATES_DRIFT) RatesPhase<Kernel, SPH_RATES_DRIFT>(sph, K, t, F, amax, pairs);
+  else RatesPhase<Kernel, SPH_RATES_ALL>(sph, K, t, F, amax, pairs);
+}
+
+/* The rates of one phase at the owned state u: refreshes the ghosts and the derived quantities,
+   then runs the pair loop. SPH_RATES_ALL fills every rate (the right-hand side of the TS types of
+   PETSc); SPH_RATES_KICK only the accelerations and SPH_RATES_DRIFT only the rates of position,
+   density and the solid state (the two halves of TSSPHVERLET, src/sph/verlet.cpp); the other
+   entries of f are zero. A kick keeps its kernel gradients per neighbour-list entry, and
+   SPH_RATES_DRIFT_CACHED, a drift at the positions of the last kick, reuses them. */
+PetscErrorCode SPHComputeRates_Private(SPH sph, PetscReal t, const PetscReal *u, PetscReal *f, PetscInt phase)
+{
+  PetscReal  amax = 0;
+  PetscInt64 pairs;
+
+  PetscFunctionBegin;
+  PetscCall(SPHHaloUpdateState_Private(sph, u));
+  PetscCall(PetscLogEventBegin(SPH_Rates, 0, 0, 0, 0));
+  PetscCall(SPHComputeDerived_Private(sph));
+  if (sph->kernel.type == SPH_KERNEL_CUBIC) Rates(sph, gsph::CubicSpline{sph->kernel.sigma, sph->dim}, t, phase, f, &amax, &pairs);
+  else Rates(sph, gsph::WendlandC2{sph->kernel.sigma, sph->dim}, t, phase, f, &amax, &pairs);
+  if (phase == SPH_RATES_ALL || phase == SPH_RATES_KICK) sph->amax = amax;
+  if (phase == SPH_RATES_ALL || phase == SPH_RATES_KICK) { /* a Verlet step's kick and drift together make one interaction per pair */
+    sph->pairs += pairs;
+    sph->rhs_calls++;
+  }
+  PetscCall(PetscLogFlops((phase == SPH_RATES_ALL ? 60.0 : 30.0) * (PetscLogDouble)pairs));
+  PetscCall(PetscLogEventEnd(SPH_Rates, 0, 0, 0, 0));
+  PetscFunctionReturn(0);
 }
 
 PetscErrorCode SPHRHSFunction_Private(TS ts, PetscReal t, Vec U, Vec Fv, void *ctx)
@@ -228,25 +355,14 @@ PetscErrorCode SPHRHSFunction_Private(TS ts, PetscReal t, Vec U, Vec Fv, void *c
   const PetscScalar *u;
   PetscScalar       *f;
   PetscInt           nloc;
-  PetscReal          amax;
-  PetscInt64         pairs;
 
   PetscFunctionBegin;
   PetscCall(VecGetLocalSize(U, &nloc));
   PetscCheck(nloc == sph->nown * sph->bs, PETSC_COMM_SELF, PETSC_ERR_PLIB, "TS state has %" PetscInt_FMT " entries, expected %" PetscInt_FMT, nloc, sph->nown * sph->bs);
   PetscCall(VecGetArrayRead(U, &u));
-  PetscCall(SPHHaloUpdateState_Private(sph, u));
-  PetscCall(VecRestoreArrayRead(U, &u));
-  PetscCall(PetscLogEventBegin(SPH_Rates, 0, 0, 0, 0));
-  PetscCall(SPHComputeDerived_Private(sph));
   PetscCall(VecGetArray(Fv, &f));
-  if (sph->kernel.type == SPH_KERNEL_CUBIC) Rates(sph, gsph::CubicSpline{sph->kernel.sigma, sph->dim}, t, f, &amax, &pairs);
-  else Rates(sph, gsph::WendlandC2{sph->kernel.sigma, sph->dim}, t, f, &amax, &pairs);
+  PetscCall(SPHComputeRates_Private(sph, t, u, f, SPH_RATES_ALL));
   PetscCall(VecRestoreArray(Fv, &f));
-  sph->amax = amax;
-  sph->pairs += pairs;
-  sph->rhs_calls++;
-  PetscCall(PetscLogFlops(60.0 * (PetscLogDouble)pairs));
-  PetscCall(PetscLogEventEnd(SPH_Rates, 0, 0, 0, 0));
+  PetscCall(VecRestoreArrayRead(U, &u));
   PetscFunctionReturn(0);
 }

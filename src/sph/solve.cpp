@@ -15,6 +15,7 @@
 #include "../material/solidmodel.h"
 #include <petscdmswarm.h>
 #include <omp.h>
+#include <cmath>
 #include <cstdio>
 #include <sys/resource.h>
 
@@ -70,6 +71,7 @@ PetscErrorCode SPHPrepareStep_Private(SPH sph)
       for (PetscInt d = 0; d < dim; d++) sph->X0[p * dim + d] = sph->X[p * bs + d];
     sph->rebuild = PETSC_FALSE;
     sph->nrebuild++;
+    PetscCall(TSSPHVerletInvalidate_Private(sph->ts));
   } else {
     PetscCall(DMSwarmGetField(sph->sw, SPH_FIELD_STATE, NULL, NULL, (void **)&state));
     PetscCall(SPHHaloUpdateState_Private(sph, state));
@@ -89,17 +91,15 @@ PetscErrorCode SPHPrepareStep_Private(SPH sph)
   PetscFunctionReturn(0);
 }
 
-/* Bui et al. (2008): after each step, soil stresses beyond the apex crack back to it and stresses
-   outside the cone are scaled back onto it. */
-static PetscErrorCode SPHSolidReturn_Private(SPH sph)
+/* Bui et al. (2008): after each stress update, soil stresses beyond the apex crack back to it and
+   stresses outside the cone are scaled back onto it. state: the owned state blocks. */
+PetscErrorCode SPHSolidReturn_Private(SPH sph, PetscReal *state)
 {
-  PetscInt   n;
-  PetscReal *state;
-  PetscInt  *body;
+  PetscInt  n;
+  PetscInt *body;
 
   PetscFunctionBegin;
   PetscCall(DMSwarmGetLocalSize(sph->sw, &n));
-  PetscCall(DMSwarmGetField(sph->sw, SPH_FIELD_STATE, NULL, NULL, (void **)&state));
   PetscCall(DMSwarmGetField(sph->sw, SPH_FIELD_BODY, NULL, NULL, (void **)&body));
 #pragma omp parallel for schedule(static)
   for (PetscInt p = 0; p < n; p++) {
@@ -107,7 +107,6 @@ static PetscErrorCode SPHSolidReturn_Private(SPH sph)
     if (b->kind == SPH_BODY_SOLID) SPHSolidReturn(b, state + p * sph->bs + SPH_SOFF(sph->dim));
   }
   PetscCall(DMSwarmRestoreField(sph->sw, SPH_FIELD_BODY, NULL, NULL, (void **)&body));
-  PetscCall(DMSwarmRestoreField(sph->sw, SPH_FIELD_STATE, NULL, NULL, (void **)&state));
   PetscFunctionReturn(0);
 }
 
@@ -174,7 +173,7 @@ static PetscErrorCode SPHCheckState(SPH sph)
     PetscBool            ok = PETSC_TRUE;
     PetscReal            v2 = 0;
     for (PetscInt k = 0; k < bs; k++)
-      if (PetscIsInfOrNanReal(u[k])) ok = PETSC_FALSE;
+      if (!std::isfinite(u[k])) ok = PETSC_FALSE;
     for (PetscInt d = 0; d < dim; d++) v2 += u[dim + d] * u[dim + d];
     if (b->kind != SPH_BODY_WALL && (v2 >= b->c0 * b->c0 || !(u[2 * dim] > 0))) ok = PETSC_FALSE;
     if (!ok && id[p] < bad) {
@@ -463,6 +462,81 @@ PetscErrorCode SPHComputeDeposit(SPH sph, PetscReal dx, PetscReal hmin, SPHDepos
   PetscFunctionReturn(0);
 }
 
+/*@C
+  SPHComputeFailureLine - the failure line of a soil collapse from the accumulated plastic strain
+
+  For rows of height dx above the floor (the deposit's), the smallest x of solid particles whose
+  equivalent plastic strain exceeds eps: the boundary of the plastic zone on the side of the core.
+  The angle is that of the least-squares line through the rows between 10% and 80% of the highest
+  soil particle (the line's straight part, as gsph-post collapse). nrow rows, x = NaN where a row has
+  no plastic particle; angle NaN with fewer than 3 rows in the fit.
+@*/
+PetscErrorCode SPHComputeFailureLine(SPH sph, PetscReal dx, PetscReal eps, SPHFailureLine *fl)
+{
+  MPI_Comm   comm = PetscObjectComm((PetscObject)sph);
+  PetscInt   n;
+  PetscReal *state, ztop = PETSC_MIN_REAL, gtop;
+  PetscInt  *body;
+  const PetscInt dim = sph->dim, bs = sph->bs, up = dim - 1;
+  SPHDeposit     dep;
+
+  PetscFunctionBegin;
+  PetscCheck(dx > 0, comm, PETSC_ERR_ARG_OUTOFRANGE, "SPHComputeFailureLine: row height %g must be > 0", (double)dx);
+  PetscCheck(sph->has_solid, comm, PETSC_ERR_ARG_WRONGSTATE, "SPHComputeFailureLine: the case has no solid body");
+  PetscCall(SPHComputeDeposit(sph, dx, dx, &dep));
+  fl->dx    = dx;
+  fl->eps   = eps;
+  fl->floor = dep.floor;
+  PetscCall(SPHDepositDestroy(&dep));
+  fl->nrow = (PetscInt)PetscCeilReal((sph->domain_hi[up] - fl->floor) / dx);
+  PetscCall(PetscMalloc1(fl->nrow, &fl->x));
+  std::vector<PetscReal> xmin(fl->nrow, PETSC_MAX_REAL);
+  PetscCall(DMSwarmGetLocalSize(sph->sw, &n));
+  PetscCall(DMSwarmGetField(sph->sw, SPH_FIELD_STATE, NULL, NULL, (void **)&state));
+  PetscCall(DMSwarmGetField(sph->sw, SPH_FIELD_BODY, NULL, NULL, (void **)&body));
+  for (PetscInt p = 0; p < n; p++) {
+    if (sph->bparams[body[p]].kind != SPH_BODY_SOLID) continue;
+    const PetscReal *u = state + p * bs;
+    ztop               = PetscMax(ztop, u[up] - fl->floor);
+    if (!(u[SPH_POFF(dim)] > eps)) continue;
+    const PetscInt r = (PetscInt)PetscFloorReal((u[up] - fl->floor) / dx);
+    if (r >= 0 && r < fl->nrow) xmin[r] = PetscMin(xmin[r], u[0]);
+  }
+  PetscCall(DMSwarmRestoreField(sph->sw, SPH_FIELD_BODY, NULL, NULL, (void **)&body));
+  PetscCall(DMSwarmRestoreField(sph->sw, SPH_FIELD_STATE, NULL, NULL, (void **)&state));
+  PetscCall(MPIU_Allreduce(xmin.data(), fl->x, (PetscMPIInt)fl->nrow, MPIU_REAL, MPIU_MIN, comm));
+  PetscCall(MPIU_Allreduce(&ztop, &gtop, 1, MPIU_REAL, MPIU_MAX, comm));
+  PetscReal sx = 0, sz = 0, sxx = 0, sxz = 0;
+  PetscInt  m  = 0;
+  for (PetscInt r = 0; r < fl->nrow; r++) {
+    if (fl->x[r] == PETSC_MAX_REAL) {
+      fl->x[r] = NAN;
+      continue;
+    }
+    const PetscReal z = (r + 0.5) * dx;
+    if (z <= 0.1 * gtop || z >= 0.8 * gtop) continue;
+    sx += fl->x[r];
+    sz += z;
+    sxx += fl->x[r] * fl->x[r];
+    sxz += fl->x[r] * z;
+    m++;
+  }
+  fl->angle_deg = NAN;
+  if (m >= 3) {
+    const PetscReal den = m * sxx - sx * sx;
+    fl->angle_deg = den != 0 ? PetscAtanReal(PetscAbsReal((m * sxz - sx * sz) / den)) * 180.0 / PETSC_PI : 90.0;
+  }
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SPHFailureLineDestroy(SPHFailureLine *fl)
+{
+  PetscFunctionBegin;
+  PetscCall(PetscFree(fl->x));
+  fl->nrow = 0;
+  PetscFunctionReturn(0);
+}
+
 PetscErrorCode SPHDepositDestroy(SPHDeposit *dep)
 {
   PetscFunctionBegin;
@@ -498,6 +572,7 @@ PetscErrorCode SPHWriteOutput(SPH sph)
   if (dg.nmoving) PetscCall(SPHComputeFront(sph, 0, &front));
   sph->history.push_back(sph->time);
   sph->history.push_back(dg.kinetic);
+  sph->history.push_back(dg.potential);
   sph->history.push_back(front);
   sph->output_times.push_back(sph->time);
   if (sph->output_vtk) PetscCall(SPHOutputVTK_Private(sph));
@@ -526,7 +601,16 @@ PetscErrorCode SPHStep(SPH sph)
   PetscCall(TSSolve(sph->ts, U));
   PetscCall(TSGetTime(sph->ts, &sph->time));
   PetscCall(DMSwarmDestroyGlobalVectorFromField(sph->sw, SPH_FIELD_STATE, &U));
-  if (sph->has_solid) PetscCall(SPHSolidReturn_Private(sph));
+  if (sph->has_solid) { /* the Verlet step returns after each of its stress updates itself */
+    PetscBool verlet;
+    PetscCall(PetscObjectTypeCompare((PetscObject)sph->ts, TSSPHVERLET, &verlet));
+    if (!verlet) {
+      PetscReal *state;
+      PetscCall(DMSwarmGetField(sph->sw, SPH_FIELD_STATE, NULL, NULL, (void **)&state));
+      PetscCall(SPHSolidReturn_Private(sph, state));
+      PetscCall(DMSwarmRestoreField(sph->sw, SPH_FIELD_STATE, NULL, NULL, (void **)&state));
+    }
+  }
   {
     PetscReal a = sph->amax;
     PetscCall(MPIU_Allreduce(&a, &sph->amax, 1, MPIU_REAL, MPIU_MAX, PetscObjectComm((PetscObject)sph)));
@@ -534,6 +618,7 @@ PetscErrorCode SPHStep(SPH sph)
   sph->step++;
   sph->prepared = PETSC_FALSE;
   PetscCall(SPHCheckState(sph));
+  PetscCall(SPHProbeRecord_Private(sph));
   PetscFunctionReturn(0);
 }
 
@@ -600,13 +685,15 @@ PetscErrorCode SPHWriteSummary(SPH sph, const char file[])
   PetscCall(MPIU_Allreduce(&rss, &grss, 1, MPIU_REAL, MPIU_SUM, comm));
   PetscCall(PetscTime(&now));
   const PetscReal wall = (PetscReal)(now - sph->wall_start);
-  SPHDeposit dep = {0, 0, 0, 0, NULL, 0, 0, 0};
+  SPHDeposit     dep = {0, 0, 0, 0, NULL, 0, 0, 0};
+  SPHFailureLine fl  = {0, 0, 0, 0, NULL, 0};
   if (sph->has_solid) {
     /* columns one particle spacing wide, deposits counted from 2 mm (REFERENCES.md 3) or one spacing */
     PetscReal dpmin = PETSC_MAX_REAL;
     for (PetscInt b = 0; b < sph->nbodies; b++)
       if (sph->bodies[b].kind == SPH_BODY_SOLID) dpmin = PetscMin(dpmin, sph->bodies[b].dp);
     PetscCall(SPHComputeDeposit(sph, dpmin, PetscMax(0.002, dpmin), &dep));
+    PetscCall(SPHComputeFailureLine(sph, dpmin, sph->failure_eps, &fl));
   }
   PetscCall(SPHMakeParentDirectory_Private(comm, file));
   if (rank == 0) {
@@ -627,19 +714,56 @@ PetscErrorCode SPHWriteSummary(SPH sph, const char file[])
       fprintf(fp, "], \"profile_h\": [");
       for (PetscInt c = 0; c < dep.ncol; c++) fprintf(fp, "%s%.6g", c ? ", " : "", (double)dep.profile_h[c]);
       fprintf(fp, "]},\n");
+      char angle[32] = "null"; /* JSON has no NaN */
+      if (fl.angle_deg == fl.angle_deg) PetscCall(PetscSNPrintf(angle, sizeof(angle), "%.10g", (double)fl.angle_deg));
+      fprintf(fp, "  \"failure_line\": {\"plastic_strain_threshold\": %.6g, \"dx\": %.10g, \"angle_deg\": %s, \"row_z\": [", (double)fl.eps, (double)fl.dx, angle);
+      PetscInt cnt = 0;
+      for (PetscInt r = 0; r < fl.nrow; r++)
+        if (fl.x[r] == fl.x[r]) fprintf(fp, "%s%.6g", cnt++ ? ", " : "", (double)((r + 0.5) * fl.dx));
+      fprintf(fp, "], \"row_x\": [");
+      cnt = 0;
+      for (PetscInt r = 0; r < fl.nrow; r++)
+        if (fl.x[r] == fl.x[r]) fprintf(fp, "%s%.6g", cnt++ ? ", " : "", (double)fl.x[r]);
+      fprintf(fp, "]},\n");
     }
-    fprintf(fp, "  \"history\": {\"time\": [");
-    for (size_t i = 0; i < sph->history.size(); i += 3) fprintf(fp, "%s%.10g", i ? ", " : "", (double)sph->history[i]);
-    fprintf(fp, "], \"kinetic_energy\": [");
-    for (size_t i = 0; i < sph->history.size(); i += 3) fprintf(fp, "%s%.10g", i ? ", " : "", (double)sph->history[i + 1]);
-    fprintf(fp, "], \"front\": [");
-    for (size_t i = 0; i < sph->history.size(); i += 3) fprintf(fp, "%s%.10g", i ? ", " : "", (double)sph->history[i + 2]);
-    fprintf(fp, "]},\n");
+    {
+      static const char *hname[SPH_HISTORY_RECORD] = {"time", "kinetic_energy", "potential_energy", "front"};
+      fprintf(fp, "  \"history\": {");
+      for (PetscInt c = 0; c < SPH_HISTORY_RECORD; c++) {
+        fprintf(fp, "%s\"%s\": [", c ? ", " : "", hname[c]);
+        for (size_t i = 0; i < sph->history.size(); i += SPH_HISTORY_RECORD) fprintf(fp, "%s%.10g", i ? ", " : "", (double)sph->history[i + c]);
+        fprintf(fp, "]");
+      }
+      fprintf(fp, "},\n");
+    }
+    if (sph->probe_set) {
+      const PetscInt   ns = (PetscInt)(sph->probe_history.size() / 4);
+      const PetscReal *ph = sph->probe_history.data();
+      std::vector<PetscReal> tt(ns);
+      for (PetscInt k = 0; k < ns; k++) tt[k] = ph[4 * k];
+      fprintf(fp, "  \"probe\": {\"id\": %lld, \"x0\": [%.17g, %.17g, %.17g], \"samples\": %d, \"displacement\": [%.17g, %.17g, %.17g], \"oscillation\": [", (long long)sph->probe_id, (double)sph->probe_x0[0], (double)sph->probe_x0[1], (double)sph->probe_x0[2], (int)ns,
+              ns ? (double)ph[4 * (ns - 1) + 1] : 0.0, ns ? (double)ph[4 * (ns - 1) + 2] : 0.0, ns ? (double)ph[4 * (ns - 1) + 3] : 0.0);
+      for (PetscInt d = 0; d < sph->dim; d++) {
+        SPHOscillation osc;
+        PetscCall(SPHAnalyzeOscillation(ns, tt.data(), ph + 1 + d, 4, &osc));
+        fprintf(fp, "%s{\"period\": %.10g, \"mean\": %.10g, \"amplitude\": %.10g, \"maxima\": %d, \"minima\": %d}", d ? ", " : "", (double)osc.period, (double)osc.mean, (double)osc.amplitude, (int)osc.nmax, (int)osc.nmin);
+      }
+      fprintf(fp, "], \"history\": {\"time\": [");
+      /* the summary keeps at most about 2000 samples of the per-step record */
+      const PetscInt every = PetscMax(1, ns / 2000);
+      for (PetscInt k = 0; k < ns; k += every) fprintf(fp, "%s%.10g", k ? ", " : "", (double)ph[4 * k]);
+      for (PetscInt d = 0; d < sph->dim; d++) {
+        fprintf(fp, "], \"u%c\": [", "xyz"[d]);
+        for (PetscInt k = 0; k < ns; k += every) fprintf(fp, "%s%.10g", k ? ", " : "", (double)ph[4 * k + 1 + d]);
+      }
+      fprintf(fp, "]}},\n");
+    }
     fprintf(fp, "  \"performance\": {\"wall_time\": %.6g, \"rhs_evaluations\": %lld, \"pair_interactions\": %lld, \"particle_steps_per_second\": %.6g, \"pair_interactions_per_second\": %.6g, \"peak_rss_bytes\": %.6g, \"memory_per_particle_bytes\": %.6g}\n}\n", (double)wall, (long long)calls,
             (long long)pairs, wall > 0 ? (double)dg.nglobal * (double)sph->step / (double)wall : 0.0, wall > 0 ? (double)pairs / (double)wall : 0.0, (double)grss, dg.nglobal ? (double)grss / dg.nglobal : 0.0);
     PetscCheck(fclose(fp) == 0, PETSC_COMM_SELF, PETSC_ERR_FILE_WRITE, "-sph_summary: writing %s failed", tmp);
     PetscCheck(rename(tmp, file) == 0, PETSC_COMM_SELF, PETSC_ERR_FILE_WRITE, "-sph_summary: cannot rename %s to %s", tmp, file);
   }
   PetscCall(SPHDepositDestroy(&dep));
+  PetscCall(SPHFailureLineDestroy(&fl));
   PetscFunctionReturn(0);
 }

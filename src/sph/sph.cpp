@@ -34,6 +34,7 @@ PetscErrorCode SPHInitializePackage(void)
   PetscCall(PetscLogEventRegister("SPHSort", SPH_CLASSID, &SPH_Sort));
   PetscCall(PetscLogEventRegister("SPHOutput", SPH_CLASSID, &SPH_Output));
   PetscCall(PetscLogEventRegister("SPHCheckpoint", SPH_CLASSID, &SPH_Checkpoint));
+  PetscCall(TSRegister(TSSPHVERLET, TSCreate_SPHVerlet));
   PetscCall(PetscRegisterFinalize(SPHFinalizePackage));
   PetscFunctionReturn(0);
 }
@@ -64,9 +65,13 @@ PetscErrorCode SPHCreate(MPI_Comm comm, SPH *out)
   new (&sph->fieldbuf) std::vector<PetscReal>();
   new (&sph->history) std::vector<PetscReal>();
   new (&sph->X0) std::vector<PetscReal>();
+  new (&sph->Fk) std::vector<PetscReal>();
+  new (&sph->probe_history) std::vector<PetscReal>();
   sph->rebuild = PETSC_TRUE;
   sph->dim                 = 2;
-  sph->cfl                 = 0.2;
+  sph->cfl                 = 0.5;
+  sph->failure_eps         = 0.1;
+  sph->av_expansion        = PETSC_TRUE;
   sph->cfl_force           = 0.25;
   sph->dt_max              = PETSC_MAX_REAL;
   sph->dt_fixed            = -1;
@@ -140,6 +145,11 @@ static PetscErrorCode SPHBodySetFromOptions(SPH sph, SPHBody *b, PetscReal dp_de
   } else if (kind == SPH_BODY_SOLID) {
     b->hydrostatic = PETSC_TRUE;
     PetscCall(PetscOptionsBool("-geostatic", "Start from the geostatic stress (sigma_v = -rho0 g depth, sigma_h = nu/(1-nu) sigma_v)", "SPHBodySetGeostatic", b->hydrostatic, &b->hydrostatic, NULL));
+    PetscBool fixed = PETSC_FALSE;
+    PetscCall(PetscOptionsBool("-fixed", "Hold the particles in place (v = 0) while their stress follows the neighbours' motion: a clamp of the same material (e.g. a cantilever's built-in end)", "SPHBodySetFixed", fixed, &fixed, NULL));
+    b->p.fixed = fixed;
+    for (PetscInt d = 0; d < sph->dim; d++)
+      PetscCheck(!fixed || b->velocity[d] == 0, comm, PETSC_ERR_ARG_INCOMP, "body %s: -%sfixed holds the particles at rest, but -%svelocity[%" PetscInt_FMT "] is %g", b->name, b->prefix, b->prefix, d, (double)b->velocity[d]);
   } else if (kind == SPH_BODY_WALL) {
     PetscReal rho = -1;
     PetscCall(PetscOptionsEList("-wall_slip", "Wall condition for the fluid: noslip or freeslip", "SPHBodySetWallSlip", SPHWallSlips, 2, SPHWallSlips[slip], &slip, NULL));
@@ -227,6 +237,8 @@ PetscErrorCode SPHSetFromOptions(SPH sph)
   PetscCheck(set, comm, PETSC_ERR_ARG_WRONG, "missing required option -sph_end_time (s)");
   PetscCheck(sph->end_time > 0, comm, PETSC_ERR_ARG_OUTOFRANGE, "-sph_end_time %g must be > 0", (double)sph->end_time);
   PetscCall(PetscOptionsInt("-sph_max_steps", "Largest number of steps", "SPHSetMaxSteps", sph->max_steps, &sph->max_steps, NULL));
+  PetscCall(PetscOptionsBool("-sph_av_expansion", "Solids: the linear artificial-viscosity term damps separating pairs as well (a viscosity, not only a shock switch)", "SPHSetArtificialViscosity", sph->av_expansion, &sph->av_expansion, NULL));
+  PetscCall(PetscOptionsBool("-sph_gradient_correction", "Solids: velocity gradient with the corrected kernel gradient G^-1 grad W (exact for linear fields, also at free surfaces)", "SPHSetGradientCorrection", sph->gradient_correction, &sph->gradient_correction, NULL));
   PetscCall(PetscOptionsReal("-sph_cfl", "Courant number: dt <= cfl h/(c + |v|) [-], in (0, 1]", "SPHSetCFL", sph->cfl, &sph->cfl, NULL));
   PetscCheck(sph->cfl > 0 && sph->cfl <= 1, comm, PETSC_ERR_ARG_OUTOFRANGE, "-sph_cfl %g is outside (0, 1]", (double)sph->cfl);
   PetscCall(PetscOptionsReal("-sph_cfl_force", "Force condition: dt <= cfl_force sqrt(h/|a|) [-], in (0, 1]", "SPHSetCFL", sph->cfl_force, &sph->cfl_force, NULL));
@@ -267,6 +279,11 @@ PetscErrorCode SPHSetFromOptions(SPH sph)
   PetscCheck(sph->checkpoint_interval >= 0, comm, PETSC_ERR_ARG_OUTOFRANGE, "-sph_checkpoint_interval %" PetscInt_FMT " must be >= 0", sph->checkpoint_interval);
   PetscCall(PetscOptionsString("-sph_restart", "Checkpoint file to continue from", "SPHSetRestart", sph->restart_file, sph->restart_file, sizeof(sph->restart_file), NULL));
   PetscCall(PetscOptionsString("-sph_summary", "Write a JSON summary to this file at the end", "SPHSetSummary", sph->summary_file, sph->summary_file, sizeof(sph->summary_file), NULL));
+  PetscCall(PetscOptionsReal("-sph_failure_plastic_strain", "Equivalent plastic strain bounding the failure line of the summary [-]", "SPHComputeFailureLine", sph->failure_eps, &sph->failure_eps, NULL));
+  PetscCheck(sph->failure_eps >= 0, comm, PETSC_ERR_ARG_OUTOFRANGE, "-sph_failure_plastic_strain %g must be >= 0", (double)sph->failure_eps);
+  n = 3;
+  PetscCall(PetscOptionsRealArray("-sph_probe", "Follow the moving particle nearest this point [m] and record its displacement every step (summary: probe)", "SPHGetProbe", sph->probe_point, &n, &sph->probe_set));
+  PetscCheck(!sph->probe_set || n == sph->dim, comm, PETSC_ERR_ARG_SIZ, "-sph_probe has %" PetscInt_FMT " values, -sph_dim is %" PetscInt_FMT, n, sph->dim);
   PetscCall(PetscOptionsInt("-sph_monitor", "Print a progress line (step, t, dt, N, mass, kinetic energy, elapsed, ETA) every this many steps (0: off)", "SPHMonitorSet", sph->monitor_interval, &sph->monitor_interval, NULL));
   PetscOptionsHeadEnd();
 
@@ -300,11 +317,11 @@ PetscErrorCode SPHSetFromOptions(SPH sph)
   }
   PetscCall(SPHKernelSetUp(sph->kernel_type, sph->dim, &sph->kernel));
 
-  /* The explicit integrator: fixed dt set each step; RK3 by default; any explicit -ts_type works. */
+  /* The explicit integrator: fixed dt set each step; GSPH's velocity Verlet (-ts_type sphverlet,
+     src/sph/verlet.cpp) by default; any explicit PETSc -ts_type works (e.g. rk, with -ts_rk_type). */
   if (!sph->ts) PetscCall(TSCreate(comm, &sph->ts));
   PetscCall(TSSetProblemType(sph->ts, TS_NONLINEAR));
-  PetscCall(TSSetType(sph->ts, TSRK));
-  PetscCall(TSRKSetType(sph->ts, TSRK3));
+  PetscCall(TSSetType(sph->ts, TSSPHVERLET));
   {
     TSAdapt adapt;
     PetscCall(TSGetAdapt(sph->ts, &adapt));
@@ -367,6 +384,7 @@ PetscErrorCode SPHSetUp(SPH sph)
     PetscCall(SPHGetDiagnostics(sph, &dg));
     if (!sph->restart_file[0]) sph->mass0 = dg.mass;
   }
+  PetscCall(SPHProbeSetUp_Private(sph));
   PetscCall(PetscTime(&sph->wall_start));
   sph->setupcalled = PETSC_TRUE;
   PetscCall(PetscLogEventEnd(SPH_Setup, 0, 0, 0, 0));
@@ -445,6 +463,8 @@ PetscErrorCode SPHDestroy(SPH *sph)
     (*sph)->fieldbuf.~vector<PetscReal>();
     (*sph)->history.~vector<PetscReal>();
     (*sph)->X0.~vector<PetscReal>();
+    (*sph)->Fk.~vector<PetscReal>();
+    (*sph)->probe_history.~vector<PetscReal>();
   }
   PetscCall(PetscHeaderDestroy(sph));
   PetscFunctionReturn(0);

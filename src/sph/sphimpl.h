@@ -22,6 +22,7 @@
 #include <vector>
 
 #define SPH_MAX_BODIES 32
+#define SPH_HISTORY_RECORD 4
 #define SPH_FIELD_STATE "state"
 #define SPH_FIELD_MASS  "mass"
 #define SPH_FIELD_H     "h"
@@ -53,6 +54,7 @@ typedef struct {
   PetscReal cohesion, phi, psi;          /* [Pa], [rad], [rad] */
   PetscReal alpha_phi, kc, alpha_psi;    /* Drucker-Prager constants */
   PetscInt  cone;                        /* gsph::solid cone of the 3D match */
+  PetscInt  fixed;                       /* solids: the particles stay in place (v = 0), their stress evolves (a clamp) */
 } SPHBodyParams;
 
 /* A body: a set of particles created from a shape, with its own option prefix "<name>_". */
@@ -103,6 +105,8 @@ struct _p_SPH {
   PetscReal skin;             /* search radius margin as a fraction of the support radius */
   PetscReal cfl, cfl_force, dt_max, dt_fixed;
   PetscReal av_alpha, av_beta;
+  PetscBool av_expansion;     /* solids: the linear AV term acts on separating pairs too */
+  PetscBool gradient_correction; /* solids: corrected kernel gradient in the velocity gradient */
   PetscReal delta;            /* delta-SPH density diffusion coefficient (0: off) */
   PetscReal damping_coeff, damping_end; /* artificial velocity damping -v*coeff for t < end */
   PetscReal end_time;
@@ -133,7 +137,12 @@ struct _p_SPH {
   PetscInt  nrebuild;          /* number of rebuilds so far */
   std::vector<PetscReal> X0;   /* owned positions at the last rebuild (dim each) */
   PetscInt  wall_violations;   /* largest number of fluid particles found outside a tank at once */
-  std::vector<PetscReal> history; /* (t, kinetic, front) at every output time */
+  std::vector<PetscReal> history; /* SPH_HISTORY_RECORD values (t, kinetic, potential, front) at every output time */
+  PetscReal  failure_eps;      /* plastic strain bounding the failure line of the summary */
+  PetscBool  probe_set;        /* -sph_probe given */
+  PetscReal  probe_point[3], probe_x0[3];
+  PetscInt64 probe_id;
+  std::vector<PetscReal> probe_history; /* (t, u_x, u_y, u_z) after set-up and every step */
 
   /* particles and time */
   DM        sw;
@@ -155,6 +164,7 @@ struct _p_SPH {
   std::vector<PetscReal> M, H;/* mass, h, owned + ghost */
   std::vector<PetscInt>  B;   /* body, owned + ghost */
   std::vector<PetscInt>  nbr_off, nbr_idx; /* CSR neighbour lists of owned particles (indices into X) */
+  std::vector<PetscReal> Fk;  /* kernel gradient F_ij per list entry of the last kick (0: outside the support) */
   std::vector<uint64_t>  keys; /* Morton keys of owned particles */
   std::vector<PetscInt>  cell_off, cell_idx, tmpi; /* cell list scratch */
   std::vector<PetscReal> fieldbuf; /* SPHGetParticleField buffer */
@@ -183,7 +193,15 @@ PETSC_INTERN PetscErrorCode SPHHaloUpdateDerived_Private(SPH);
 PETSC_INTERN PetscErrorCode SPHNeighboursBuild_Private(SPH);         /* partition/neighbours.cpp */
 PETSC_INTERN PetscErrorCode SPHComputeDerived_Private(SPH);          /* boundary/wall.cpp */
 PETSC_INTERN PetscErrorCode SPHRHSFunction_Private(TS, PetscReal, Vec, Vec, void *); /* sph/rates.cpp */
+enum { SPH_RATES_ALL = 0, SPH_RATES_KICK = 1, SPH_RATES_DRIFT = 2, SPH_RATES_DRIFT_CACHED = 3 };
+PETSC_INTERN PetscErrorCode SPHComputeRates_Private(SPH, PetscReal, const PetscReal *, PetscReal *, PetscInt);
+PETSC_INTERN PetscErrorCode SPHSolidReturn_Private(SPH, PetscReal *);
+#define TSSPHVERLET "sphverlet"
+PETSC_INTERN PetscErrorCode TSCreate_SPHVerlet(TS);                  /* sph/verlet.cpp */
+PETSC_INTERN PetscErrorCode TSSPHVerletInvalidate_Private(TS);
 PETSC_INTERN PetscErrorCode SPHPrepareStep_Private(SPH);             /* sph/solve.cpp */
+PETSC_INTERN PetscErrorCode SPHProbeSetUp_Private(SPH);              /* sph/probe.cpp */
+PETSC_INTERN PetscErrorCode SPHProbeRecord_Private(SPH);
 PETSC_INTERN PetscErrorCode SPHOutputVTK_Private(SPH);               /* io/vtk.cpp */
 PETSC_INTERN PetscErrorCode SPHOutputHDF5_Private(SPH);              /* io/hdf5.cpp */
 PETSC_INTERN PetscErrorCode SPHCheckpointRead_Private(SPH, const char[]); /* io/checkpoint.cpp */

@@ -133,12 +133,52 @@ def test_collapse2d():
     print("library deposit in the summary: run-out %.3f m, core height %.4f m" % (dep["runout"], dep["core_height"]))
     if abs(dep["runout"] - c["runout"]) > 2 * 0.004 or abs(dep["core_height"] - c["core_height"]) > 0.004:
         fail("the summary's deposit (library) disagrees with gsph-post collapse")
+    fl = S["failure_line"]
+    print("library failure line (plastic strain > %g): %.1f deg over %d rows; gsph-post: %.1f deg (plastic), %.1f deg (displacement > dp)"
+          % (fl["plastic_strain_threshold"], fl["angle_deg"], len(fl["row_z"]), c["failure_angle_plastic_deg"], c["failure_angle_deg"]))
+    if not abs(fl["angle_deg"] - c["failure_angle_plastic_deg"]) < 0.5:
+        fail("the summary's failure line (library) disagrees with gsph-post collapse")
+    h = S["history"]
+    print("energy history: %d output times, PE %.3f -> %.3f J, KE max %.3f J" % (len(h["time"]), h["potential_energy"][0], h["potential_energy"][-1], max(h["kinetic_energy"])))
+    if not (h["potential_energy"][-1] < h["potential_energy"][0] and max(h["kinetic_energy"]) > 0 and h["kinetic_energy"][-1] < 1e-3 * max(h["kinetic_energy"])):
+        fail("the energy history does not show the collapse (PE released, KE rising and dying out)")
     if not 0.30 <= c["runout"] <= 0.45:
         fail("run-out outside [0.30, 0.45] m")
     if not ratio < 1e-3:
         fail("the flow has not stopped")
     if abs(S["mass_relative_change"]) > 1e-12 or S["wall_violations"]:
         fail("mass not conserved or particles through a wall")
+
+
+def test_elastic_beam3d():
+    """REFERENCES.md 6: the 3D cantilever under gravity switched on at rest (examples/elastic_beam3d.yaml,
+    6 particles across the section, 2 ranks): the tip's period within 5% of the Euler-Bernoulli first
+    mode 1/f1 and its mean deflection within 5% of q L^4/(8 E I); the summary's probe (library,
+    every step) and gsph-post probe (output files) agree."""
+    d = fresh("beam3d")
+    s = os.path.join(d, "summary.json")
+    run(case("elastic_beam3d.yaml") + ["-sph_output_format", "hdf5", "-sph_output_dir", d, "-sph_summary", s, "-sph_monitor", "0"], ranks=2)
+    S = summary(s)
+    L, H, E, rho, g = 0.2, 0.02, 1.0e7, 1000.0, 9.81
+    I, A_ = H ** 4 / 12, H * H
+    f1 = 1.875104 ** 2 / (2 * math.pi * L * L) * math.sqrt(E * I / (rho * A_))
+    T, delta = 1 / f1, rho * g * A_ * L ** 4 / (8 * E * I)
+    osc = S["probe"]["oscillation"][2]
+    p = subprocess.run([A.post, "probe", d, "--point", "0.2,0.01,0.01", "--json", os.path.join(d, "probe.json")], capture_output=True, text=True)
+    post = json.load(open(os.path.join(d, "probe.json")))["oscillation"]
+    eT, ed = osc["period"] / T - 1, -osc["mean"] / delta - 1
+    print("tip (particle %d): period %.4f s (1/f1 %.4f s, %+.1f%%), mean deflection %.3f mm (q L^4/8EI %.3f mm, %+.1f%%), "
+          "amplitude %.3f mm, %d maxima %d minima" % (S["probe"]["id"], osc["period"], T, 100 * eT, -1e3 * osc["mean"], 1e3 * delta, 100 * ed,
+                                                       1e3 * osc["amplitude"], osc["maxima"], osc["minima"]))
+    print("gsph-post probe: period %.4f s, mean %.3f mm from %d output steps" % (post["period"], -1e3 * post["mean"], json.load(open(os.path.join(d, "probe.json")))["samples"]))
+    if osc["maxima"] + osc["minima"] < 3:
+        fail("the tip did not oscillate (fewer than 3 extrema)")
+    if abs(eT) > 0.05 or abs(ed) > 0.05:
+        fail("period or mean tip deflection more than 5% from Euler-Bernoulli")
+    if abs(post["period"] / osc["period"] - 1) > 0.02 or abs(post["mean"] / osc["mean"] - 1) > 0.02:
+        fail("gsph-post probe disagrees with the summary's probe")
+    if abs(S["mass_relative_change"]) > 1e-12:
+        fail("mass not conserved")
 
 
 def test_soil_collapse2d():
@@ -288,6 +328,10 @@ def test_bad_input():
         (a + ["-bars_bulk_modulus", "0"], "-bars_bulk_modulus 0"),
         (a + ["-bars_youngs_modulus", "1e6"], "give exactly two"),
         (a + ["-bars_material", "clay"], "clay"),
+        (a + ["-sph_probe", "0.1"], "-sph_probe has 1 values"),
+        (a + ["-sph_failure_plastic_strain", "-0.1"], "-sph_failure_plastic_strain -0.1"),
+        (a + ["-bars_fixed", "-bars_velocity", "0.1,0"], "-bars_velocity[0] is 0.1"),
+        (a + ["-ts_type", "bogus_integrator"], "bogus_integrator"),
     ]
     for drop, want in [("  material: druckerprager\n", "without a material"), ("  cohesion: 0\n", "-bars_cohesion"),
                        ("  friction_angle: 19.8\n", "-bars_friction_angle")]:
@@ -365,10 +409,10 @@ def test_examples():
 
 
 def test_ts_types():
-    """Any explicit PETSc TS works in place of the default RK3: RK4, SSP, 3rd-order Bogacki-Shampine,
-    forward Euler; each conserves mass exactly and ends at the same time."""
-    for args in (["-ts_type", "rk", "-ts_rk_type", "4"], ["-ts_type", "ssp", "-ts_ssp_type", "rks3"],
-                 ["-ts_type", "rk", "-ts_rk_type", "3bs"], ["-ts_type", "euler", "-sph_cfl", "0.05"]):
+    """Any explicit PETSc TS works in place of the default velocity Verlet (sphverlet): RK3, RK4, SSP,
+    3rd-order Bogacki-Shampine, forward Euler; each conserves mass exactly and ends at the same time."""
+    for args in (["-ts_type", "rk", "-ts_rk_type", "3", "-sph_cfl", "0.25"], ["-ts_type", "rk", "-ts_rk_type", "4", "-sph_cfl", "0.25"], ["-ts_type", "ssp", "-ts_ssp_type", "rks3", "-sph_cfl", "0.25"],
+                 ["-ts_type", "rk", "-ts_rk_type", "3bs", "-sph_cfl", "0.25"], ["-ts_type", "euler", "-sph_cfl", "0.05"]):
         d = fresh("ts")
         s = os.path.join(d, "summary.json")
         run(case("dambreak2d.yaml") + ["-sph_dp", "0.0146", "-sph_end_time", "0.02", "-sph_output_interval", "0",

@@ -451,6 +451,31 @@ TEST(SolidDruckerPrager, ReturnMappingFrictionless)
   }
 }
 
+/* The solver's in-place Voigt return equals the tensor return on inside, scaled and cracked states. */
+TEST(SolidDruckerPrager, ReturnMappingVoigtMatchesTensor)
+{
+  std::mt19937_64 g(77);
+  int             kinds[3] = {0, 0, 0};
+  for (double phi : {10.0, 30.0, 45.0}) {
+    const DruckerPragerParams dp = DP(DPCone::PlaneStrain, phi, 0, 2e3);
+    for (int k = 0; k < 20000; k++) {
+      static const double mean[4] = {-3e4, -3e3, -1e3, 1e4}; /* inside, either side, cracked */
+      Mat3 sigma = RandomSymmetric(g, 2e3);
+      sigma.diagonal().array() += mean[k % 4];
+      ReturnKind kind;
+      const Mat3 out = ReturnToYieldSurface(sigma, dp, kind);
+      Voigt6     v   = FromTensor(sigma);
+      ASSERT_EQ(ReturnToYieldSurfaceVoigt(v.data(), dp), kind);
+      kinds[(int)kind]++;
+      const double scale = DruckerPragerScale(sigma, dp) + sigma.norm();
+      ASSERT_LE((ToTensor(v) - out).norm(), 1e-13 * scale);
+    }
+  }
+  EXPECT_GT(kinds[0], 1000);
+  EXPECT_GT(kinds[1], 1000);
+  EXPECT_GT(kinds[2], 1000);
+}
+
 /* An on-surface state (not at the apex) and a velocity gradient under which it loads plastically. */
 struct PlasticCase {
   Mat3                sigma, L;

@@ -1,0 +1,156 @@
+/*
+   TSSPHVERLET ("sphverlet"): a velocity-Verlet (kick-drift-kick turned inside out) time step for
+   SPH, registered as a PETSc TS type so that it is chosen, viewed and reset like the built-in ones.
+
+   The state splits into what the velocity moves, Q = (x, rho, and for solids sigma, eps, eps_p),
+   and the velocity v. Sound waves and elastic waves live in the coupling of v with rho and sigma,
+   so both rho and sigma belong with x on the "position" side; with this split the scheme is the
+   Stoermer-Verlet (leapfrog) method of the acoustic system and stays stable up to omega dt < 2,
+   against sqrt(3) for three evaluations of RK3. With D the drift rates (dx/dt = v, d rho/dt,
+   d sigma/dt, ...) and A the accelerations:
+     Q^{n+1/2} = Q^n + dt/2 D(Q^{n-1/2}, v^n)        (D of the previous step's end, see below)
+     v^{n+1}   = v^n + dt A(Q^{n+1/2}, v^n)          (kick)
+     Q^{n+1}   = Q^{n+1/2} + dt/2 D(Q^{n+1/2}, v^{n+1})
+   The last drift rates are kept for the next step's first half (first same as last): one kick
+   and one drift pair loop per step, each cheaper than a full right-hand side. They are recomputed
+   at the current state whenever the particles were rebuilt (migrated, sorted, added, removed), so
+   a restart, which always rebuilds, continues bit for bit. dx/dt = v^n is exact in the first half
+   (v has not changed since the drift was evaluated); only the density and stress rates lag by
+   half a step, an O(dt^2) change of a rate, so the scheme stays second order. Solid stresses are
+   returned to the yield surface after each half drift (Bui et al. 2008 apply it after every
+   stress update).
+   Used with the same dt conditions as RK; the acoustic CFL can be about twice as large.
+*/
+#include "sphimpl.h"
+#include <petsc/private/tsimpl.h>
+
+typedef struct {
+  Vec       F;    /* kick rates */
+  Vec       Fd;   /* drift rates, kept from the end of the previous step */
+  PetscBool fsal; /* Fd belongs to the current particles and state */
+} TS_SPHVerlet;
+
+static PetscErrorCode TSSPHVerletRates(TS ts, SPH sph, PetscReal t, Vec U, Vec F, PetscInt phase)
+{
+  const PetscScalar *u;
+  PetscScalar       *f;
+  PetscInt           nloc;
+
+  PetscFunctionBegin;
+  PetscCall(VecGetLocalSize(U, &nloc));
+  PetscCheck(nloc == sph->nown * sph->bs, PETSC_COMM_SELF, PETSC_ERR_PLIB, "TS state has %" PetscInt_FMT " entries, expected %" PetscInt_FMT, nloc, sph->nown * sph->bs);
+  PetscCall(VecGetArrayRead(U, &u));
+  PetscCall(VecGetArray(F, &f));
+  PetscCall(SPHComputeRates_Private(sph, t, u, f, phase));
+  PetscCall(VecRestoreArray(F, &f));
+  PetscCall(VecRestoreArrayRead(U, &u));
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode TSSPHVerletReturn(SPH sph, Vec U)
+{
+  PetscScalar *u;
+
+  PetscFunctionBegin;
+  if (!sph->has_solid) PetscFunctionReturn(0);
+  PetscCall(VecGetArray(U, &u));
+  PetscCall(SPHSolidReturn_Private(sph, u));
+  PetscCall(VecRestoreArray(U, &u));
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode TSStep_SPHVerlet(TS ts)
+{
+  TS_SPHVerlet   *vt = (TS_SPHVerlet *)ts->data;
+  Vec             U  = ts->vec_sol;
+  const PetscReal t = ts->ptime, dt = ts->time_step;
+  TSRHSFunction   fn;
+  void           *ctx;
+  SPH             sph;
+
+  PetscFunctionBegin;
+  PetscCall(TSGetRHSFunction(ts, NULL, &fn, &ctx));
+  PetscCheck(fn == SPHRHSFunction_Private && ctx, PetscObjectComm((PetscObject)ts), PETSC_ERR_ARG_WRONGSTATE, "-ts_type %s is GSPH's own integrator: it runs only inside an SPH solver", TSSPHVERLET);
+  sph = (SPH)ctx;
+  if (!vt->fsal) PetscCall(TSSPHVerletRates(ts, sph, t, U, vt->Fd, SPH_RATES_DRIFT));
+  PetscCall(TSPreStage(ts, t));
+  PetscCall(VecAXPY(U, 0.5 * dt, vt->Fd));
+  PetscCall(TSSPHVerletReturn(sph, U));
+  PetscCall(TSSPHVerletRates(ts, sph, t + 0.5 * dt, U, vt->F, SPH_RATES_KICK));
+  PetscCall(VecAXPY(U, dt, vt->F));
+  PetscCall(TSSPHVerletRates(ts, sph, t + dt, U, vt->Fd, SPH_RATES_DRIFT_CACHED));
+  PetscCall(VecAXPY(U, 0.5 * dt, vt->Fd));
+  PetscCall(TSSPHVerletReturn(sph, U));
+  PetscCall(TSPostStage(ts, t + dt, 0, &U));
+  vt->fsal = PETSC_TRUE;
+  ts->ptime += dt;
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode TSSetUp_SPHVerlet(TS ts)
+{
+  TS_SPHVerlet *vt = (TS_SPHVerlet *)ts->data;
+
+  PetscFunctionBegin;
+  PetscCall(VecDuplicate(ts->vec_sol, &vt->F));
+  PetscCall(VecDuplicate(ts->vec_sol, &vt->Fd));
+  vt->fsal = PETSC_FALSE;
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode TSReset_SPHVerlet(TS ts)
+{
+  TS_SPHVerlet *vt = (TS_SPHVerlet *)ts->data;
+
+  PetscFunctionBegin;
+  PetscCall(VecDestroy(&vt->F));
+  PetscCall(VecDestroy(&vt->Fd));
+  vt->fsal = PETSC_FALSE;
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode TSDestroy_SPHVerlet(TS ts)
+{
+  PetscFunctionBegin;
+  PetscCall(TSReset_SPHVerlet(ts));
+  PetscCall(PetscFree(ts->data));
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode TSView_SPHVerlet(TS ts, PetscViewer viewer)
+{
+  PetscBool iascii;
+
+  PetscFunctionBegin;
+  PetscCall(PetscObjectTypeCompare((PetscObject)viewer, PETSCVIEWERASCII, &iascii));
+  if (iascii) PetscCall(PetscViewerASCIIPrintf(viewer, "  Velocity Verlet with (x, rho, stress) drifted and v kicked; 1 kick + 1 drift pair loop per step\n"));
+  PetscFunctionReturn(0);
+}
+
+/* The particles changed (rebuild, sort, migration) or the state was set from outside: the kept
+   drift rates no longer belong to them. */
+PetscErrorCode TSSPHVerletInvalidate_Private(TS ts)
+{
+  PetscBool match;
+
+  PetscFunctionBegin;
+  PetscCall(PetscObjectTypeCompare((PetscObject)ts, TSSPHVERLET, &match));
+  if (match) ((TS_SPHVerlet *)ts->data)->fsal = PETSC_FALSE;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode TSCreate_SPHVerlet(TS ts)
+{
+  TS_SPHVerlet *vt;
+
+  PetscFunctionBegin;
+  PetscCall(PetscNew(&vt));
+  ts->data         = (void *)vt;
+  ts->ops->setup   = TSSetUp_SPHVerlet;
+  ts->ops->step    = TSStep_SPHVerlet;
+  ts->ops->reset   = TSReset_SPHVerlet;
+  ts->ops->destroy = TSDestroy_SPHVerlet;
+  ts->ops->view    = TSView_SPHVerlet;
+  ts->usessnes     = PETSC_FALSE;
+  PetscFunctionReturn(0);
+}
