@@ -118,7 +118,8 @@ static void Vertex(PetscReal ym, PetscReal y0, PetscReal yp, PetscReal *off, Pet
   Input: n samples t[k], y[k * stride].
   The extrema are found with a hysteresis of a quarter of the signal's range (higher modes and
   noise make no extrema), each refined by the parabola through its sample and the two beside it.
-  The first sample is not an extremum. period: the mean spacing of successive maxima and of
+  The first sample is not an extremum, and the first one counted lies beyond the hysteresis from
+  it (a small fast mode at the start makes none). period: the mean spacing of successive maxima and of
   successive minima (twice the max-min spacing when there is one of each); mean: the average of
   (y_a + y_b)/2 over successive extrema a, b; amplitude: |y_a - y_b|/2 of the first two extrema.
   Fields are 0 when the signal has fewer than two extrema.
@@ -139,10 +140,18 @@ PetscErrorCode SPHAnalyzeOscillation(PetscInt n, const PetscReal t[], const Pets
   }
   const PetscReal thr = 0.25 * (hi - lo);
   if (!(thr > 0)) PetscFunctionReturn(0);
-  PetscInt  cand = 0;
-  PetscBool up   = (PetscBool)(y[stride] >= y[0]); /* looking for a maximum */
+  PetscInt  cand = 0, dir = 0; /* dir: 0 until the signal has left y[0] by thr, then 1 looking for a maximum, -1 for a minimum */
+  PetscBool up   = PETSC_FALSE;
   for (PetscInt k = 1; k < n && ne < 256; k++) {
     const PetscReal yk = y[k * stride], yc = y[cand * stride];
+    if (!dir) {
+      if (PetscAbsReal(yk - y[0]) > thr) {
+        dir  = 1;
+        up   = (PetscBool)(yk > y[0]);
+        cand = k;
+      }
+      continue;
+    }
     if (up ? yk > yc : yk < yc) cand = k;
     else if (up ? yc - yk > thr : yk - yc > thr) {
       if (cand > 0 && cand < n - 1) {

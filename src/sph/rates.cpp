@@ -62,7 +62,6 @@ static void FluidRates(SPH sph, const Kernel K, PetscReal t, PetscReal *F, Petsc
   const PetscInt       bs = sph->bs, n = sph->nown;
   const PetscReal     *Q  = sph->Q.data();
   const PetscInt      *B = sph->B.data(), *off = sph->nbr_off.data(), *nb = sph->nbr_idx.data();
-  PetscReal           *Fk = sph->Fk.data();
   const SPHBodyParams *bp = sph->bparams;
   const PetscReal      kappa2 = sph->kernel.kappa * sph->kernel.kappa, alpha = sph->av_alpha, beta = sph->av_beta;
   const PetscReal      damp = (t < sph->damping_end) ? sph->damping_coeff : 0.0, delta = sph->delta;
@@ -89,20 +88,9 @@ static void FluidRates(SPH sph, const Kernel K, PetscReal t, PetscReal *F, Petsc
         r2 += r[d] * r[d];
       }
       const PetscReal hij = 0.5 * (hi + qj[Q_H]);
-      PetscReal       Fij;
-      if (PHASE == SPH_RATES_DRIFT_CACHED) { /* positions unchanged since the kick: reuse its kernel values */
-        Fij = Fk[k];
-        if (Fij == 0.0) continue;
-      } else {
-        if (r2 >= kappa2 * hij * hij) {
-          if (PHASE == SPH_RATES_KICK) Fk[k] = 0.0;
-          continue;
-        }
-        pairs++;
-        Fij = K.F(PetscSqrtReal(r2), hij);
-        if (PHASE == SPH_RATES_KICK) Fk[k] = Fij;
-      }
-      const PetscReal mj = qj[Q_M], rhoj = qj[Q_RHO];
+      if (r2 >= kappa2 * hij * hij) continue;
+      pairs++;
+      const PetscReal Fij = K.F(PetscSqrtReal(r2), hij), mj = qj[Q_M], rhoj = qj[Q_RHO];
       if (PHASE != SPH_RATES_KICK) {
         PetscReal vr = 0;
         for (PetscInt d = 0; d < DIM; d++) vr += (qi[Q_V + d] - qj[Q_V + d]) * r[d];
@@ -201,7 +189,6 @@ static void SolidRates(SPH sph, const Kernel K, PetscReal t, PetscReal *F, Petsc
   const PetscInt       bs = sph->bs, n = sph->nown;
   const PetscReal     *Q = sph->Q.data(), *X = sph->X.data();
   const PetscInt      *B = sph->B.data(), *off = sph->nbr_off.data(), *nb = sph->nbr_idx.data();
-  PetscReal           *Fk = sph->Fk.data();
   const SPHBodyParams *bp = sph->bparams;
   const PetscReal      kappa2 = sph->kernel.kappa * sph->kernel.kappa, alpha = sph->av_alpha, beta = sph->av_beta;
   const PetscReal      damp = (t < sph->damping_end) ? sph->damping_coeff : 0.0;
@@ -231,20 +218,9 @@ static void SolidRates(SPH sph, const Kernel K, PetscReal t, PetscReal *F, Petsc
         r2 += r[d] * r[d];
       }
       const PetscReal hij = 0.5 * (hi + qj[Q_H]);
-      PetscReal       Fij;
-      if (PHASE == SPH_RATES_DRIFT_CACHED) { /* positions unchanged since the kick: reuse its kernel values */
-        Fij = Fk[k];
-        if (Fij == 0.0) continue;
-      } else {
-        if (r2 >= kappa2 * hij * hij) {
-          if (PHASE == SPH_RATES_KICK) Fk[k] = 0.0;
-          continue;
-        }
-        pairs++;
-        Fij = K.F(PetscSqrtReal(r2), hij);
-        if (PHASE == SPH_RATES_KICK) Fk[k] = Fij;
-      }
-      const PetscReal mj = qj[Q_M], rhoj = qj[Q_RHO], Vj = mj / rhoj;
+      if (r2 >= kappa2 * hij * hij) continue;
+      pairs++;
+      const PetscReal Fij = K.F(PetscSqrtReal(r2), hij), mj = qj[Q_M], rhoj = qj[Q_RHO], Vj = mj / rhoj;
       if (PHASE != SPH_RATES_KICK) {
         PetscReal vr = 0;
         for (PetscInt a = 0; a < DIM; a++) {
@@ -312,13 +288,8 @@ static void RatesPhase(SPH sph, const Kernel K, PetscReal t, PetscReal *F, Petsc
 template <class Kernel>
 static void Rates(SPH sph, const Kernel K, PetscReal t, PetscInt phase, PetscReal *F, PetscReal *amax, PetscInt64 *pairs)
 {
-  if (phase == SPH_RATES_KICK) {
-    sph->Fk.resize(sph->nbr_idx.size());
-    RatesPhase<Kernel, SPH_RATES_KICK>(sph, K, t, F, amax, pairs);
-  } else if (phase == SPH_RATES_DRIFT_CACHED) {
-    PetscCheckAbort(sph->Fk.size() == sph->nbr_idx.size(), PETSC_COMM_SELF, PETSC_ERR_PLIB, "drift after kick without the kick's kernel values");
-    RatesPhase<Kernel, SPH_RATES_DRIFT_CACHED>(sph, K, t, F, amax, pairs);
-  } else if (phase == SPH_RATES_DRIFT) RatesPhase<Kernel, SPH_RATES_DRIFT>(sph, K, t, F, amax, pairs);
+  if (phase == SPH_RATES_KICK) RatesPhase<Kernel, SPH_RATES_KICK>(sph, K, t, F, amax, pairs);
+  else if (phase == SPH_RATES_DRIFT) RatesPhase<Kernel, SPH_RATES_DRIFT>(sph, K, t, F, amax, pairs);
   else RatesPhase<Kernel, SPH_RATES_ALL>(sph, K, t, F, amax, pairs);
 }
 
@@ -326,8 +297,7 @@ static void Rates(SPH sph, const Kernel K, PetscReal t, PetscInt phase, PetscRea
    then runs the pair loop. SPH_RATES_ALL fills every rate (the right-hand side of the TS types of
    PETSc); SPH_RATES_KICK only the accelerations and SPH_RATES_DRIFT only the rates of position,
    density and the solid state (the two halves of TSSPHVERLET, src/sph/verlet.cpp); the other
-   entries of f are zero. A kick keeps its kernel gradients per neighbour-list entry, and
-   SPH_RATES_DRIFT_CACHED, a drift at the positions of the last kick, reuses them. */
+   entries of f are zero. */
 PetscErrorCode SPHComputeRates_Private(SPH sph, PetscReal t, const PetscReal *u, PetscReal *f, PetscInt phase)
 {
   PetscReal  amax = 0;

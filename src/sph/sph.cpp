@@ -65,7 +65,6 @@ PetscErrorCode SPHCreate(MPI_Comm comm, SPH *out)
   new (&sph->fieldbuf) std::vector<PetscReal>();
   new (&sph->history) std::vector<PetscReal>();
   new (&sph->X0) std::vector<PetscReal>();
-  new (&sph->Fk) std::vector<PetscReal>();
   new (&sph->probe_history) std::vector<PetscReal>();
   sph->rebuild = PETSC_TRUE;
   sph->dim                 = 2;
@@ -463,7 +462,6 @@ PetscErrorCode SPHDestroy(SPH *sph)
     (*sph)->fieldbuf.~vector<PetscReal>();
     (*sph)->history.~vector<PetscReal>();
     (*sph)->X0.~vector<PetscReal>();
-    (*sph)->Fk.~vector<PetscReal>();
     (*sph)->probe_history.~vector<PetscReal>();
   }
   PetscCall(PetscHeaderDestroy(sph));

@@ -164,7 +164,6 @@ struct _p_SPH {
   std::vector<PetscReal> M, H;/* mass, h, owned + ghost */
   std::vector<PetscInt>  B;   /* body, owned + ghost */
   std::vector<PetscInt>  nbr_off, nbr_idx; /* CSR neighbour lists of owned particles (indices into X) */
-  std::vector<PetscReal> Fk;  /* kernel gradient F_ij per list entry of the last kick (0: outside the support) */
   std::vector<uint64_t>  keys; /* Morton keys of owned particles */
   std::vector<PetscInt>  cell_off, cell_idx, tmpi; /* cell list scratch */
   std::vector<PetscReal> fieldbuf; /* SPHGetParticleField buffer */
@@ -193,7 +192,7 @@ PETSC_INTERN PetscErrorCode SPHHaloUpdateDerived_Private(SPH);
 PETSC_INTERN PetscErrorCode SPHNeighboursBuild_Private(SPH);         /* partition/neighbours.cpp */
 PETSC_INTERN PetscErrorCode SPHComputeDerived_Private(SPH);          /* boundary/wall.cpp */
 PETSC_INTERN PetscErrorCode SPHRHSFunction_Private(TS, PetscReal, Vec, Vec, void *); /* sph/rates.cpp */
-enum { SPH_RATES_ALL = 0, SPH_RATES_KICK = 1, SPH_RATES_DRIFT = 2, SPH_RATES_DRIFT_CACHED = 3 };
+enum { SPH_RATES_ALL = 0, SPH_RATES_KICK = 1, SPH_RATES_DRIFT = 2 };
 PETSC_INTERN PetscErrorCode SPHComputeRates_Private(SPH, PetscReal, const PetscReal *, PetscReal *, PetscInt);
 PETSC_INTERN PetscErrorCode SPHSolidReturn_Private(SPH, PetscReal *);
 #define TSSPHVERLET "sphverlet"

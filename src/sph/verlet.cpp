@@ -8,17 +8,21 @@
    Stoermer-Verlet (leapfrog) method of the acoustic system and stays stable up to omega dt < 2,
    against sqrt(3) for three evaluations of RK3. With D the drift rates (dx/dt = v, d rho/dt,
    d sigma/dt, ...) and A the accelerations:
-     Q^{n+1/2} = Q^n + dt/2 D(Q^{n-1/2}, v^n)        (D of the previous step's end, see below)
-     v^{n+1}   = v^n + dt A(Q^{n+1/2}, v^n)          (kick)
-     Q^{n+1}   = Q^{n+1/2} + dt/2 D(Q^{n+1/2}, v^{n+1})
-   The last drift rates are kept for the next step's first half (first same as last): one kick
-   and one drift pair loop per step, each cheaper than a full right-hand side. They are recomputed
-   at the current state whenever the particles were rebuilt (migrated, sorted, added, removed), so
-   a restart, which always rebuilds, continues bit for bit. dx/dt = v^n is exact in the first half
-   (v has not changed since the drift was evaluated); only the density and stress rates lag by
-   half a step, an O(dt^2) change of a rate, so the scheme stays second order. Solid stresses are
-   returned to the yield surface after each half drift (Bui et al. 2008 apply it after every
-   stress update).
+     Q^{n+1/2} = Q^n + dt/2 D(x^n, rho^{n-1/2}, sigma^{n-1/2}, v^n)   (the previous step's last D)
+     v^{n+1}   = v^n + dt A(Q^{n+1/2}, v^n)                             (kick)
+     x^{n+1}   = x^{n+1/2} + dt/2 v^{n+1}
+     (rho, sigma)^{n+1} = (rho, sigma)^{n+1/2} + dt/2 D(x^{n+1}, rho^{n+1/2}, sigma^{n+1/2}, v^{n+1})
+   The positions are drifted first so that the last drift rates are those at the new positions and
+   velocities: they are kept for the next step's first half (first same as last), giving one kick
+   and one drift pair loop per step, each cheaper than a full right-hand side. The kept rates lag
+   only in the density and stress they read (the delta-SPH term, the volumes m/rho, the Jaumann
+   spin terms), not in x or v; with those terms absent the scheme is second order
+   (tests/unit/test_integrator.cpp measures it). Keeping the rates of the kick's positions instead
+   (one kernel evaluation per pair and step) lags x by dt/2 and is only first order.
+   The kept rates are recomputed at the current state whenever the particles were rebuilt
+   (migrated, sorted, added, removed), so a restart, which always rebuilds, continues bit for bit.
+   Solid stresses are returned to the yield surface after each half drift (Bui et al. 2008 apply
+   it after every stress update).
    Used with the same dt conditions as RK; the acoustic CFL can be about twice as large.
 */
 #include "sphimpl.h"
@@ -59,6 +63,30 @@ static PetscErrorCode TSSPHVerletReturn(SPH sph, Vec U)
   PetscFunctionReturn(0);
 }
 
+/* Half a drift of the positions alone (F = NULL: dx = dt/2 v) or of the other drifted entries
+   (density, solid state) with the rates F. */
+static PetscErrorCode TSSPHVerletHalfDrift(SPH sph, Vec U, PetscReal dt, Vec F)
+{
+  PetscScalar       *u;
+  const PetscScalar *f = NULL;
+  const PetscInt     dim = sph->dim, bs = sph->bs, n = sph->nown;
+
+  PetscFunctionBegin;
+  PetscCall(VecGetArray(U, &u));
+  if (F) PetscCall(VecGetArrayRead(F, &f));
+#pragma omp parallel for schedule(static)
+  for (PetscInt p = 0; p < n; p++) {
+    PetscScalar *up = u + (size_t)p * bs;
+    if (!f)
+      for (PetscInt d = 0; d < dim; d++) up[d] += 0.5 * dt * up[dim + d];
+    else
+      for (PetscInt k = 2 * dim; k < bs; k++) up[k] += 0.5 * dt * f[(size_t)p * bs + k];
+  }
+  if (F) PetscCall(VecRestoreArrayRead(F, &f));
+  PetscCall(VecRestoreArray(U, &u));
+  PetscFunctionReturn(0);
+}
+
 static PetscErrorCode TSStep_SPHVerlet(TS ts)
 {
   TS_SPHVerlet   *vt = (TS_SPHVerlet *)ts->data;
@@ -78,8 +106,9 @@ static PetscErrorCode TSStep_SPHVerlet(TS ts)
   PetscCall(TSSPHVerletReturn(sph, U));
   PetscCall(TSSPHVerletRates(ts, sph, t + 0.5 * dt, U, vt->F, SPH_RATES_KICK));
   PetscCall(VecAXPY(U, dt, vt->F));
-  PetscCall(TSSPHVerletRates(ts, sph, t + dt, U, vt->Fd, SPH_RATES_DRIFT_CACHED));
-  PetscCall(VecAXPY(U, 0.5 * dt, vt->Fd));
+  PetscCall(TSSPHVerletHalfDrift(sph, U, dt, NULL)); /* x^{n+1} = x^{n+1/2} + dt/2 v^{n+1}: exact */
+  PetscCall(TSSPHVerletRates(ts, sph, t + dt, U, vt->Fd, SPH_RATES_DRIFT));
+  PetscCall(TSSPHVerletHalfDrift(sph, U, dt, vt->Fd)); /* the rest of Q with the rates at x^{n+1}, v^{n+1} */
   PetscCall(TSSPHVerletReturn(sph, U));
   PetscCall(TSPostStage(ts, t + dt, 0, &U));
   vt->fsal = PETSC_TRUE;

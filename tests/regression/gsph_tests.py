@@ -150,6 +150,40 @@ def test_collapse2d():
         fail("mass not conserved or particles through a wall")
 
 
+def test_soil_collapse_2d3d():
+    """REFERENCES.md 4: the plane-strain collapse and the wide 3D block between free-slip side walls
+    (examples/soil_collapse3d.yaml, 2 ranks) agree on the mid-plane deposit profile within 5% of the
+    run-out, at dp = 1 cm; no particle through a wall, the flow stops in both."""
+    dp = 0.01
+    prof = {}
+    for name, ranks in (("soil_collapse2d.yaml", 1), ("soil_collapse3d.yaml", 2)):
+        d = fresh("cmp_" + name)
+        s = os.path.join(d, "summary.json")
+        run(case(name) + ["-sph_dp", str(dp), "-sph_output_interval", "0.5", "-sph_output_format", "hdf5", "-sph_output_dir", d,
+                          "-sph_summary", s, "-sph_monitor", "0"], ranks=ranks)
+        S = summary(s)
+        subprocess.run([A.post, "collapse", d, "--dp", str(dp), "--json", os.path.join(d, "c.json")], capture_output=True, text=True, check=True)
+        c = json.load(open(os.path.join(d, "c.json")))
+        prof[name] = (np.array(c["profile_x"]), np.array(c["profile_h"]), c["runout"], S)
+        print("%-22s run-out %.3f m, core %.3f m, steepest slope %.1f deg, KE %.2e J, wall violations %d"
+              % (name, c["runout"], c["core_height"], c["max_slope_deg"], S["kinetic_energy"], S["wall_violations"]))
+        if S["wall_violations"] or abs(S["mass_relative_change"]) > 1e-12:
+            fail("%s: particles through a wall or mass not conserved" % name)
+        if not S["kinetic_energy"] < 1e-3 * 0.2 * 0.1 * 1850 * 9.81 * 0.05 * (0.2 if "3d" in name else 1.0):
+            fail("%s: the flow has not stopped" % name)
+    (x2, h2, r2, _), (x3, h3, r3, _) = prof["soil_collapse2d.yaml"], prof["soil_collapse3d.yaml"]
+    n = min(len(x2), len(x3))
+    if not np.allclose(x2[:n], x3[:n]):
+        fail("test set-up: the profiles' columns differ")
+    diff = np.abs(h2[:n] - h3[:n])
+    k = int(np.argmax(diff))
+    rel = diff[k] / r2
+    print("mid-plane profile: max |h3D - h2D| = %.4f m at x = %.3f m, %.1f%% of the 2D run-out (bar 5%%); run-outs %.3f / %.3f m"
+          % (diff[k], x2[k], 100 * rel, r2, r3))
+    if rel > 0.05:
+        fail("2D and 3D mid-plane profiles differ by more than 5% of the run-out")
+
+
 def test_elastic_beam3d():
     """REFERENCES.md 6: the 3D cantilever under gravity switched on at rest (examples/elastic_beam3d.yaml,
     6 particles across the section, 2 ranks): the tip's period within 5% of the Euler-Bernoulli first
@@ -219,7 +253,9 @@ def test_parallel_equivalence():
     for name, (ids, x, v, rho, t) in res.items():
         if not np.array_equal(ids, ids0):
             fail("%s: particle ids differ from the 1-rank run" % name)
-        if t != t0:
+        # dt follows the state (CFL, force and skin conditions), so round-off in the state reaches
+        # the time step: the final times agree to round-off, not bit for bit, across rank counts
+        if abs(t - t0) > 1e-12 * t0:
             fail("%s: final time %.17g differs from %.17g" % (name, t, t0))
         dx = np.max(np.abs(x - x0)) / L
         dv = np.max(np.abs(v - v0)) / max(1e-30, np.max(np.abs(v0)))

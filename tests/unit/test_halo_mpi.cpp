@@ -222,7 +222,9 @@ TEST_P(Halo, GhostsAndNeighboursMatchGatheredBruteForce)
   PCHK(SPHDestroy(&sph));
 }
 
-const std::string kCommon = "-sph_end_time 1 "; /* gravity: 0 by default */
+/* gravity: 0 by default; a CFL of 0.2 keeps four steps of the perturbed particles inside the skin, so that the
+   reuse path is exercised */
+const std::string kCommon = "-sph_end_time 1 -sph_cfl 0.2 ";
 INSTANTIATE_TEST_SUITE_P(Blocks, Halo,
                          ::testing::Values(
                            /* 2D: a coarse and a fine lattice side by side (h 0.013 and 0.0065) in a tank */
