@@ -5,12 +5,14 @@ never fails on time.
   bench/gsph_bench.py [--gsph build/gsph] [--quick] [--max-ranks 2] [--max-threads 2]
 
 Cases (examples/ with overrides): the 2D dam break at ~1e5 particles and the 3D dam break at
-~2e5, a fixed number of steps, no output; at 1 and 2 threads and 1 and 2 ranks. Then the 2D dam
+~2e5, the 2D aluminium-bar collapse at ~1e5 and the 3D soil collapse at ~2e5, a fixed number of
+steps, no output; at 1 and 2 threads and 1 and 2 ranks. Then the 2D dam
 break from 1e4 to 1e6 particles on one core, to show that the throughput stays flat (Morton
 order keeps the neighbour data local). Figures per run:
   particle-steps/s   N * steps / wall time of the step loop
   pairs/s            pair interactions inside the kernel support per second (each ordered pair
-                     i <- j counted once per rate evaluation: the gather loops compute each side)
+                     i <- j counted once per step with the default velocity Verlet, whose kick
+                     and drift loops together make one interaction; once per stage with RK)
   bytes/particle     peak resident memory (all ranks) / N
 """
 import argparse
@@ -64,7 +66,7 @@ def main():
         ("2D dam break", "dambreak2d.yaml", ["-sph_dp", "0.0014" if q else "0.00068", "-sph_max_steps", "40" if q else "100"]),
         ("3D dam break", "dambreak3d.yaml", ["-sph_dp", "0.0073" if q else "0.0045", "-sph_max_steps", "10" if q else "30"]),
         ("2D aluminium collapse", "aluminium_bars2d.yaml", ["-sph_dp", "0.001" if q else "0.00045", "-sph_max_steps", "40" if q else "100"]),
-        ("3D soil collapse", "soil_collapse3d.yaml", ["-sph_dp", "0.006" if q else "0.0034", "-sph_max_steps", "10" if q else "30"]),
+        ("3D soil collapse", "soil_collapse3d.yaml", ["-sph_dp", "0.006" if q else "0.0041", "-sph_max_steps", "10" if q else "30"]),
     ]
     print("GSPH benchmark (%s); timings are noisy on shared machines: compare ratios within one run" % (os.uname().nodename))
     pairs1 = {}
