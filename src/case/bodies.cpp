@@ -117,10 +117,10 @@ PetscErrorCode SPHCreateBodies_Private(SPH sph)
         PetscReal *u = state + p * bs;
         for (PetscInt k = 0; k < bs; k++) u[k] = 0.0;
         if (bd->kind == SPH_BODY_SOLID && bd->hydrostatic && gnorm > 0) {
-          /* geostatic stress: sigma_v = -rho0 g depth along gravity, sigma_h = K0 sigma_v, K0 = nu/(1 - nu) */
+          /* geostatic stress: sigma_v = -rho0 g depth along gravity, sigma_h = K0 sigma_v (-<body>_k0) */
           PetscReal s = 0;
           for (PetscInt d = 0; d < dim; d++) s -= ghat[d] * x[d];
-          const PetscReal sv = -bd->p.rho0 * gnorm * (top - s), K0 = bd->p.nu / (1.0 - bd->p.nu);
+          const PetscReal sv = -bd->p.rho0 * gnorm * (top - s), K0 = bd->k0;
           PetscReal      *sig = u + SPH_SOFF(dim);
           for (PetscInt a = 0; a < 3; a++) sig[a] = K0 * sv;
           if (gnorm > 0 && PetscAbsReal(ghat[dim - 1]) > 0.999) sig[dim - 1] = sv; /* vertical = last axis */

@@ -177,6 +177,16 @@ static PetscErrorCode SPHBodySetFromOptions(SPH sph, SPHBody *b, PetscReal dp_de
       PetscCheck(!isfluid, comm, PETSC_ERR_ARG_WRONG, "body %s: -%smaterial fluid is not a solid material (elastic, druckerprager)", b->name, b->prefix);
     }
     PetscCall(SPHMaterialSetFromOptions_Private(sph, b));
+    if (kind == SPH_BODY_SOLID) {
+      /* at rest: Jaky's K0 = 1 - sin(phi) for a frictional soil (inside its Drucker-Prager cone,
+         where nu/(1 - nu) may not be: 0.43 < K_a = 0.49 for nu = 0.3, phi = 19.8 deg), the
+         laterally confined elastic nu/(1 - nu) otherwise */
+      b->k0 = b->p.model == SPH_MODEL_DRUCKERPRAGER ? 1.0 - PetscSinReal(b->p.phi) : b->p.nu / (1.0 - b->p.nu);
+      PetscOptionsBegin(comm, b->prefix, "Body", "SPH");
+      PetscCall(PetscOptionsReal("-k0", "Lateral earth pressure coefficient of the geostatic start sigma_h/sigma_v [-] (default: 1 - sin(phi) for Drucker-Prager, nu/(1 - nu) for elastic)", "SPHBodySetGeostatic", b->k0, &b->k0, NULL));
+      PetscOptionsEnd();
+      PetscCheck(b->k0 > 0, comm, PETSC_ERR_ARG_OUTOFRANGE, "body %s: -%sk0 %g must be > 0", b->name, b->prefix, (double)b->k0);
+    }
   }
   /* A body must lie inside the domain. */
   for (PetscInt d = 0; d < sph->dim; d++) {

@@ -68,6 +68,7 @@ typedef struct {
   PetscReal   hfac;          /* h = hfac * dp */
   PetscReal   velocity[3];   /* initial velocity [m/s] */
   PetscBool   hydrostatic;   /* initial density from the hydrostatic pressure below the block top */
+  PetscReal   k0;            /* solids: lateral earth pressure coefficient of the geostatic start */
   PetscInt    layers;        /* tank: number of wall particle layers */
   PetscBool   open_top;      /* tank: no lid */
   char        material[64];  /* material type name (fluids: "fluid") */

@@ -365,6 +365,7 @@ def test_bad_input():
         (a + ["-bars_youngs_modulus", "1e6"], "give exactly two"),
         (a + ["-bars_material", "clay"], "clay"),
         (a + ["-sph_probe", "0.1"], "-sph_probe has 1 values"),
+        (a + ["-bars_k0", "-1"], "-bars_k0 -1"),
         (a + ["-sph_failure_plastic_strain", "-0.1"], "-sph_failure_plastic_strain -0.1"),
         (a + ["-bars_fixed", "-bars_velocity", "0.1,0"], "-bars_velocity[0] is 0.1"),
         (a + ["-ts_type", "bogus_integrator"], "bogus_integrator"),
