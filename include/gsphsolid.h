@@ -582,6 +582,24 @@ inline EigenPath SymmetricEigen(const Mat3 &A, Vec3 &w, Mat3 &Q)
   return path;
 }
 
+/* ---------------------------------------------------------------------------------------------
+   Artificial stress against the tensile instability (Monaghan 2000, J. Comput. Phys. 159:290;
+   Gray, Monaghan & Swift 2001, CMAME 190:6641): from a particle's stress over rho^2 (Voigt), the
+   tensor R = -eps sum_a s_a q_a q_a^T over the principal values s_a > 0 (tension positive), zero in
+   compression, in the principal frame of Kopp's decomposition. The pair term adds
+   m_j (R_i + R_j) f_ij^n grad W, f_ij = W(r_ij)/W(dp), to the momentum equation.
+   --------------------------------------------------------------------------------------------- */
+inline Voigt6 ArtificialStress(const Voigt6 &s_over_rho2, double eps)
+{
+  Vec3 w;
+  Mat3 Q;
+  SymmetricEigen(ToTensor(s_over_rho2), w, Q);
+  if (!(w.maxCoeff() > 0.0)) return Voigt6::Zero();
+  Vec3 r;
+  for (int a = 0; a < 3; a++) r(a) = w(a) > 0.0 ? -eps * w(a) : 0.0;
+  return FromTensor(Q * r.asDiagonal() * Q.transpose());
+}
+
 } // namespace solid
 } // namespace gsph
 

@@ -22,14 +22,15 @@
 /* What a particle's neighbours read of it, packed in one record so the pair loop streams one
    array: x(3) v(3) rho p/rho^2 c h m v_eff(3) kind pad (128 bytes), and for solid cases also the
    stress over rho^2 (6) and padding (192 bytes). */
-enum { Q_X = 0, Q_V = 3, Q_RHO = 6, Q_PR = 7, Q_C = 8, Q_H = 9, Q_M = 10, Q_VE = 11, Q_KIND = 14, Q_STRIDE = 16, Q_SIG = 16, Q_SSTRIDE = 24 };
+enum { Q_X = 0, Q_V = 3, Q_RHO = 6, Q_PR = 7, Q_C = 8, Q_H = 9, Q_M = 10, Q_VE = 11, Q_KIND = 14, Q_STRIDE = 16, Q_SIG = 16, Q_SSTRIDE = 24, Q_ART = 24, Q_DP = 30, Q_ASTRIDE = 32 };
 
 static void PackNeighbourData(SPH sph, PetscBool stress)
 {
   const PetscInt   dim = sph->dim, bs = sph->bs, nt = sph->nown + sph->nghost;
   const PetscReal *X = sph->X.data(), *D = sph->D.data(), *M = sph->M.data(), *H = sph->H.data();
   const PetscInt  *B = sph->B.data();
-  const size_t     stride = stress ? Q_SSTRIDE : Q_STRIDE;
+  const PetscBool  art    = (PetscBool)(stress && sph->art_eps > 0);
+  const size_t     stride = art ? Q_ASTRIDE : (stress ? Q_SSTRIDE : Q_STRIDE);
   sph->Q.resize((size_t)nt * stride);
   PetscReal *Q = sph->Q.data();
 
@@ -52,6 +53,13 @@ static void PackNeighbourData(SPH sph, PetscBool stress)
     if (stress) {
       for (PetscInt k = 0; k < 6; k++) q[Q_SIG + k] = Dp[6 + k] / (Dp[1] * Dp[1]);
       q[22] = q[23] = 0.0;
+    }
+    if (art) { /* solids only: walls and fluids carry no artificial stress */
+      gsph::solid::Voigt6 R = gsph::solid::Voigt6::Zero();
+      if (sph->bparams[B[p]].kind == SPH_BODY_SOLID) R = gsph::solid::ArtificialStress(Eigen::Map<const gsph::solid::Voigt6>(q + Q_SIG), sph->art_eps);
+      for (PetscInt k = 0; k < 6; k++) q[Q_ART + k] = R(k);
+      q[Q_DP] = sph->bparams[B[p]].dp;
+      q[31]   = 0.0;
     }
   }
 }
@@ -194,6 +202,8 @@ static void SolidRates(SPH sph, const Kernel K, PetscReal t, PetscReal *F, Petsc
   const PetscReal      damp = (t < sph->damping_end) ? sph->damping_coeff : 0.0;
   const PetscReal      g[3] = {sph->gravity[0], sph->gravity[1], sph->gravity[2]};
   const PetscBool      correct = sph->gradient_correction, symav = sph->av_expansion;
+  const PetscReal      aeps = sph->art_eps, an = sph->art_n;
+  const size_t         qs   = aeps > 0 ? Q_ASTRIDE : Q_SSTRIDE;
   /* Voigt index of the tensor component (a, b): xx yy zz xy yz xz */
   static const int     vi[3][3] = {{0, 3, 5}, {3, 1, 4}, {5, 4, 2}};
   PetscReal            amax = 0;
@@ -201,7 +211,7 @@ static void SolidRates(SPH sph, const Kernel K, PetscReal t, PetscReal *F, Petsc
 
 #pragma omp parallel for schedule(dynamic, 256) reduction(max : amax) reduction(+ : pairs)
   for (PetscInt i = 0; i < n; i++) {
-    const PetscReal     *qi = Q + (size_t)i * Q_SSTRIDE;
+    const PetscReal     *qi = Q + (size_t)i * qs;
     const PetscReal     *ui = X + (size_t)i * bs;
     PetscReal           *fi = F + (size_t)i * bs;
     const SPHBodyParams *bi = &bp[B[i]];
@@ -211,7 +221,7 @@ static void SolidRates(SPH sph, const Kernel K, PetscReal t, PetscReal *F, Petsc
     const PetscReal rhoi = qi[Q_RHO], ci = qi[Q_C], hi = qi[Q_H];
     PetscReal       acc[3] = {0, 0, 0}, drho = 0, L[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}}, G[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
     for (PetscInt k = off[i]; k < off[i + 1]; k++) {
-      const PetscReal *qj = Q + (size_t)nb[k] * Q_SSTRIDE;
+      const PetscReal *qj = Q + (size_t)nb[k] * qs;
       PetscReal        r[DIM], r2 = 0;
       for (PetscInt d = 0; d < DIM; d++) {
         r[d] = qi[Q_X + d] - qj[Q_X + d];
@@ -240,9 +250,14 @@ static void SolidRates(SPH sph, const Kernel K, PetscReal t, PetscReal *F, Petsc
           const PetscReal mu = hij * ver / (r2 + 0.01 * hij * hij);
           Pi = (-alpha * 0.5 * (ci + qj[Q_C]) * mu + (ver < 0 ? beta * mu * mu : 0.0)) / (0.5 * (rhoi + rhoj));
         }
+        PetscReal fn = 0;
+        if (aeps > 0) { /* artificial stress, f = W(r)/W(dp) */
+          const PetscReal dpij = 0.5 * (qi[Q_DP] + qj[Q_DP]);
+          fn = PetscPowReal(K.W(PetscSqrtReal(r2), hij) / K.W(dpij, hij), an);
+        }
         for (PetscInt a = 0; a < DIM; a++) {
           PetscReal sr = -Pi * r[a];
-          for (PetscInt b = 0; b < DIM; b++) sr += (qi[Q_SIG + vi[a][b]] + qj[Q_SIG + vi[a][b]]) * r[b];
+          for (PetscInt b = 0; b < DIM; b++) sr += (qi[Q_SIG + vi[a][b]] + qj[Q_SIG + vi[a][b]] + (aeps > 0 ? fn * (qi[Q_ART + vi[a][b]] + qj[Q_ART + vi[a][b]]) : 0.0)) * r[b];
           acc[a] += mj * sr * Fij;
         }
       }

@@ -71,6 +71,7 @@ PetscErrorCode SPHCreate(MPI_Comm comm, SPH *out)
   sph->cfl                 = 0.5;
   sph->failure_eps         = 0.1;
   sph->av_expansion        = PETSC_TRUE;
+  sph->art_n               = 4;
   sph->cfl_force           = 0.25;
   sph->dt_max              = PETSC_MAX_REAL;
   sph->dt_fixed            = -1;
@@ -162,6 +163,7 @@ static PetscErrorCode SPHBodySetFromOptions(SPH sph, SPHBody *b, PetscReal dp_de
   }
   PetscOptionsEnd();
   b->kind   = (SPHBodyKind)kind;
+  b->p.dp   = b->dp;
   b->shape  = (SPHShape)shape;
   b->p.kind = kind;
   b->p.slip = slip;
@@ -247,6 +249,10 @@ PetscErrorCode SPHSetFromOptions(SPH sph)
   PetscCheck(sph->end_time > 0, comm, PETSC_ERR_ARG_OUTOFRANGE, "-sph_end_time %g must be > 0", (double)sph->end_time);
   PetscCall(PetscOptionsInt("-sph_max_steps", "Largest number of steps", "SPHSetMaxSteps", sph->max_steps, &sph->max_steps, NULL));
   PetscCall(PetscOptionsBool("-sph_av_expansion", "Solids: the linear artificial-viscosity term damps separating pairs as well (a viscosity, not only a shock switch)", "SPHSetArtificialViscosity", sph->av_expansion, &sph->av_expansion, NULL));
+  PetscCall(PetscOptionsReal("-sph_artificial_stress", "Solids: artificial stress epsilon against the tensile instability (Monaghan 2000, Gray et al. 2001; 0.3 typical, 0: off) [-]", "SPHSetArtificialStress", sph->art_eps, &sph->art_eps, NULL));
+  PetscCheck(sph->art_eps >= 0 && sph->art_eps <= 1, comm, PETSC_ERR_ARG_OUTOFRANGE, "-sph_artificial_stress %g is outside [0, 1]", (double)sph->art_eps);
+  PetscCall(PetscOptionsReal("-sph_artificial_stress_n", "Solids: exponent n of f = W(r)/W(dp) in the artificial stress [-]", "SPHSetArtificialStress", sph->art_n, &sph->art_n, NULL));
+  PetscCheck(sph->art_n > 0, comm, PETSC_ERR_ARG_OUTOFRANGE, "-sph_artificial_stress_n %g must be > 0", (double)sph->art_n);
   PetscCall(PetscOptionsBool("-sph_gradient_correction", "Solids: velocity gradient with the corrected kernel gradient G^-1 grad W (exact for linear fields, also at free surfaces)", "SPHSetGradientCorrection", sph->gradient_correction, &sph->gradient_correction, NULL));
   PetscCall(PetscOptionsReal("-sph_cfl", "Courant number: dt <= cfl h/(c + |v|) [-], in (0, 1]", "SPHSetCFL", sph->cfl, &sph->cfl, NULL));
   PetscCheck(sph->cfl > 0 && sph->cfl <= 1, comm, PETSC_ERR_ARG_OUTOFRANGE, "-sph_cfl %g is outside (0, 1]", (double)sph->cfl);

@@ -55,6 +55,7 @@ typedef struct {
   PetscReal alpha_phi, kc, alpha_psi;    /* Drucker-Prager constants */
   PetscInt  cone;                        /* gsph::solid cone of the 3D match */
   PetscInt  fixed;                       /* solids: the particles stay in place (v = 0), their stress evolves (a clamp) */
+  PetscReal dp;                          /* particle spacing of the body [m] */
 } SPHBodyParams;
 
 /* A body: a set of particles created from a shape, with its own option prefix "<name>_". */
@@ -108,6 +109,7 @@ struct _p_SPH {
   PetscReal av_alpha, av_beta;
   PetscBool av_expansion;     /* solids: the linear AV term acts on separating pairs too */
   PetscBool gradient_correction; /* solids: corrected kernel gradient in the velocity gradient */
+  PetscReal art_eps, art_n;   /* solids: artificial stress epsilon (0: off) and exponent n */
   PetscReal delta;            /* delta-SPH density diffusion coefficient (0: off) */
   PetscReal damping_coeff, damping_end; /* artificial velocity damping -v*coeff for t < end */
   PetscReal end_time;

@@ -188,7 +188,8 @@ def test_elastic_beam3d():
     """REFERENCES.md 6: the 3D cantilever under gravity switched on at rest (examples/elastic_beam3d.yaml,
     6 particles across the section, 2 ranks): the tip's period within 5% of the Euler-Bernoulli first
     mode 1/f1 and its mean deflection within 5% of q L^4/(8 E I); the summary's probe (library,
-    every step) and gsph-post probe (output files) agree."""
+    every step) and gsph-post probe (output files) agree. Known limitation (doc/validation.md 6): the
+    beam gets softer when refined (8 across: +20% deflection), so this bar holds at 6 across only."""
     d = fresh("beam3d")
     s = os.path.join(d, "summary.json")
     run(case("elastic_beam3d.yaml") + ["-sph_output_format", "hdf5", "-sph_output_dir", d, "-sph_summary", s, "-sph_monitor", "0"], ranks=2)
@@ -366,6 +367,7 @@ def test_bad_input():
         (a + ["-bars_material", "clay"], "clay"),
         (a + ["-sph_probe", "0.1"], "-sph_probe has 1 values"),
         (a + ["-bars_k0", "-1"], "-bars_k0 -1"),
+        (a + ["-sph_artificial_stress", "2"], "-sph_artificial_stress 2"),
         (a + ["-sph_failure_plastic_strain", "-0.1"], "-sph_failure_plastic_strain -0.1"),
         (a + ["-bars_fixed", "-bars_velocity", "0.1,0"], "-bars_velocity[0] is 0.1"),
         (a + ["-ts_type", "bogus_integrator"], "bogus_integrator"),

@@ -771,3 +771,25 @@ TEST(SolidEigen, FallbackOnWideRange)
 }
 
 } // namespace
+
+/* Artificial stress (Monaghan 2000, Gray et al. 2001): in the principal frame R = -eps diag(s_a)
+   over the tensile principal values only. Built here from a known frame: random rotations of
+   diag(s1, s2, s3) with mixed signs; all-compressive states give R = 0. */
+TEST(ArtificialStress, TensilePrincipalPartOnly)
+{
+  std::mt19937_64                  g(2000);
+  std::uniform_real_distribution<> u(-1.0, 1.0);
+  const double                     eps = 0.3;
+  for (int k = 0; k < 2000; k++) {
+    const Mat3 Rot = RandomRotation(g);
+    Vec3       s(u(g), u(g), u(g));
+    if (k % 4 == 0) s = -s.cwiseAbs(); /* all compressive */
+    const Mat3 S = Rot * s.asDiagonal() * Rot.transpose();
+    Vec3       r;
+    for (int a = 0; a < 3; a++) r(a) = s(a) > 0 ? -eps * s(a) : 0.0;
+    const Mat3 expect = Rot * r.asDiagonal() * Rot.transpose();
+    const Mat3 got    = ToTensor(ArtificialStress(FromTensor(S), eps));
+    ASSERT_LE((got - expect).norm(), 1e-12) << "state " << k;
+    if (k % 4 == 0) ASSERT_EQ(got.norm(), 0.0);
+  }
+}
