@@ -184,7 +184,7 @@ static PetscErrorCode SPHBodySetFromOptions(SPH sph, SPHBody *b, PetscReal dp_de
          where nu/(1 - nu) may not be: 0.43 < K_a = 0.49 for nu = 0.3, phi = 19.8 deg), the
          laterally confined elastic nu/(1 - nu) otherwise */
       b->k0 = b->p.model == SPH_MODEL_DRUCKERPRAGER ? 1.0 - PetscSinReal(b->p.phi) : b->p.nu / (1.0 - b->p.nu);
-      PetscOptionsBegin(comm, b->prefix, "Body", "SPH");
+      PetscOptionsBegin(comm, b->prefix, "Solid body: geostatic start", "SPH"); /* a new title: -help prints a (prefix, title) once */
       PetscCall(PetscOptionsReal("-k0", "Lateral earth pressure coefficient of the geostatic start sigma_h/sigma_v [-] (default: 1 - sin(phi) for Drucker-Prager, nu/(1 - nu) for elastic)", "SPHBodySetGeostatic", b->k0, &b->k0, NULL));
       PetscOptionsEnd();
       PetscCheck(b->k0 > 0, comm, PETSC_ERR_ARG_OUTOFRANGE, "body %s: -%sk0 %g must be > 0", b->name, b->prefix, (double)b->k0);
