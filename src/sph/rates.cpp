@@ -64,6 +64,18 @@ static void PackNeighbourData(SPH sph, PetscBool stress)
   }
 }
 
+/* The pair sum acc plus gravity and the velocity damping, stored as dv/dt; returns |dv/dt|^2. */
+template <int DIM>
+static inline PetscReal StoreAcceleration(const PetscReal acc[], const PetscReal g[], PetscReal damp, const PetscReal v[], PetscReal dvdt[])
+{
+  PetscReal a2 = 0;
+  for (PetscInt d = 0; d < DIM; d++) {
+    dvdt[d] = acc[d] + (g[d] - damp * v[d]); /* the bracket keeps the rounding of acc += g - damp v */
+    a2 += dvdt[d] * dvdt[d];
+  }
+  return a2;
+}
+
 template <class Kernel, int DIM, int PHASE>
 static void FluidRates(SPH sph, const Kernel K, PetscReal t, PetscReal *F, PetscReal *amax_out, PetscInt64 *pairs_out)
 {
@@ -121,15 +133,7 @@ static void FluidRates(SPH sph, const Kernel K, PetscReal t, PetscReal *F, Petsc
         for (PetscInt d = 0; d < DIM; d++) acc[d] += s * r[d];
       }
     }
-    if (PHASE == SPH_RATES_ALL || PHASE == SPH_RATES_KICK) {
-      PetscReal a2 = 0;
-      for (PetscInt d = 0; d < DIM; d++) {
-        acc[d] += g[d] - damp * qi[Q_V + d];
-        fi[DIM + d] = acc[d];
-        a2 += acc[d] * acc[d];
-      }
-      amax = PetscMax(amax, a2);
-    }
+    if (PHASE == SPH_RATES_ALL || PHASE == SPH_RATES_KICK) amax = PetscMax(amax, StoreAcceleration<DIM>(acc, g, damp, qi + Q_V, fi + DIM));
     if (PHASE != SPH_RATES_KICK) fi[2 * DIM] = drho;
   }
   *amax_out  = PetscSqrtReal(amax);
@@ -262,15 +266,7 @@ static void SolidRates(SPH sph, const Kernel K, PetscReal t, PetscReal *F, Petsc
         }
       }
     }
-    if ((PHASE == SPH_RATES_ALL || PHASE == SPH_RATES_KICK) && !bi->fixed) {
-      PetscReal a2 = 0;
-      for (PetscInt d = 0; d < DIM; d++) {
-        acc[d] += g[d] - damp * qi[Q_V + d];
-        fi[DIM + d] = acc[d];
-        a2 += acc[d] * acc[d];
-      }
-      amax = PetscMax(amax, a2);
-    }
+    if ((PHASE == SPH_RATES_ALL || PHASE == SPH_RATES_KICK) && !bi->fixed) amax = PetscMax(amax, StoreAcceleration<DIM>(acc, g, damp, qi + Q_V, fi + DIM));
     if (PHASE == SPH_RATES_KICK) continue;
     fi[2 * DIM] = drho;
     if (bi->kind == SPH_BODY_SOLID) {
@@ -334,9 +330,9 @@ PetscErrorCode SPHComputeRates_Private(SPH sph, PetscReal t, const PetscReal *u,
   PetscFunctionReturn(0);
 }
 
-PetscErrorCode SPHRHSFunction_Private(TS ts, PetscReal t, Vec U, Vec Fv, void *ctx)
+/* The rates of one phase on Vecs: U the owned state, F the rates (checked against the particles). */
+PetscErrorCode SPHComputeRatesVec_Private(SPH sph, PetscReal t, Vec U, Vec F, PetscInt phase)
 {
-  SPH                sph = (SPH)ctx;
   const PetscScalar *u;
   PetscScalar       *f;
   PetscInt           nloc;
@@ -345,9 +341,16 @@ PetscErrorCode SPHRHSFunction_Private(TS ts, PetscReal t, Vec U, Vec Fv, void *c
   PetscCall(VecGetLocalSize(U, &nloc));
   PetscCheck(nloc == sph->nown * sph->bs, PETSC_COMM_SELF, PETSC_ERR_PLIB, "TS state has %" PetscInt_FMT " entries, expected %" PetscInt_FMT, nloc, sph->nown * sph->bs);
   PetscCall(VecGetArrayRead(U, &u));
-  PetscCall(VecGetArray(Fv, &f));
-  PetscCall(SPHComputeRates_Private(sph, t, u, f, SPH_RATES_ALL));
-  PetscCall(VecRestoreArray(Fv, &f));
+  PetscCall(VecGetArray(F, &f));
+  PetscCall(SPHComputeRates_Private(sph, t, u, f, phase));
+  PetscCall(VecRestoreArray(F, &f));
   PetscCall(VecRestoreArrayRead(U, &u));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SPHRHSFunction_Private(TS ts, PetscReal t, Vec U, Vec Fv, void *ctx)
+{
+  PetscFunctionBegin;
+  PetscCall(SPHComputeRatesVec_Private((SPH)ctx, t, U, Fv, SPH_RATES_ALL));
   PetscFunctionReturn(0);
 }

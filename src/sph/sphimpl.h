@@ -197,6 +197,7 @@ PETSC_INTERN PetscErrorCode SPHComputeDerived_Private(SPH);          /* boundary
 PETSC_INTERN PetscErrorCode SPHRHSFunction_Private(TS, PetscReal, Vec, Vec, void *); /* sph/rates.cpp */
 enum { SPH_RATES_ALL = 0, SPH_RATES_KICK = 1, SPH_RATES_DRIFT = 2 };
 PETSC_INTERN PetscErrorCode SPHComputeRates_Private(SPH, PetscReal, const PetscReal *, PetscReal *, PetscInt);
+PETSC_INTERN PetscErrorCode SPHComputeRatesVec_Private(SPH, PetscReal, Vec, Vec, PetscInt);
 PETSC_INTERN PetscErrorCode SPHSolidReturn_Private(SPH, PetscReal *);
 #define TSSPHVERLET "sphverlet"
 PETSC_INTERN PetscErrorCode TSCreate_SPHVerlet(TS);                  /* sph/verlet.cpp */

@@ -34,23 +34,6 @@ typedef struct {
   PetscBool fsal; /* Fd belongs to the current particles and state */
 } TS_SPHVerlet;
 
-static PetscErrorCode TSSPHVerletRates(TS ts, SPH sph, PetscReal t, Vec U, Vec F, PetscInt phase)
-{
-  const PetscScalar *u;
-  PetscScalar       *f;
-  PetscInt           nloc;
-
-  PetscFunctionBegin;
-  PetscCall(VecGetLocalSize(U, &nloc));
-  PetscCheck(nloc == sph->nown * sph->bs, PETSC_COMM_SELF, PETSC_ERR_PLIB, "TS state has %" PetscInt_FMT " entries, expected %" PetscInt_FMT, nloc, sph->nown * sph->bs);
-  PetscCall(VecGetArrayRead(U, &u));
-  PetscCall(VecGetArray(F, &f));
-  PetscCall(SPHComputeRates_Private(sph, t, u, f, phase));
-  PetscCall(VecRestoreArray(F, &f));
-  PetscCall(VecRestoreArrayRead(U, &u));
-  PetscFunctionReturn(0);
-}
-
 static PetscErrorCode TSSPHVerletReturn(SPH sph, Vec U)
 {
   PetscScalar *u;
@@ -100,14 +83,14 @@ static PetscErrorCode TSStep_SPHVerlet(TS ts)
   PetscCall(TSGetRHSFunction(ts, NULL, &fn, &ctx));
   PetscCheck(fn == SPHRHSFunction_Private && ctx, PetscObjectComm((PetscObject)ts), PETSC_ERR_ARG_WRONGSTATE, "-ts_type %s is GSPH's own integrator: it runs only inside an SPH solver", TSSPHVERLET);
   sph = (SPH)ctx;
-  if (!vt->fsal) PetscCall(TSSPHVerletRates(ts, sph, t, U, vt->Fd, SPH_RATES_DRIFT));
+  if (!vt->fsal) PetscCall(SPHComputeRatesVec_Private(sph, t, U, vt->Fd, SPH_RATES_DRIFT));
   PetscCall(TSPreStage(ts, t));
   PetscCall(VecAXPY(U, 0.5 * dt, vt->Fd));
   PetscCall(TSSPHVerletReturn(sph, U));
-  PetscCall(TSSPHVerletRates(ts, sph, t + 0.5 * dt, U, vt->F, SPH_RATES_KICK));
+  PetscCall(SPHComputeRatesVec_Private(sph, t + 0.5 * dt, U, vt->F, SPH_RATES_KICK));
   PetscCall(VecAXPY(U, dt, vt->F));
   PetscCall(TSSPHVerletHalfDrift(sph, U, dt, NULL)); /* x^{n+1} = x^{n+1/2} + dt/2 v^{n+1}: exact */
-  PetscCall(TSSPHVerletRates(ts, sph, t + dt, U, vt->Fd, SPH_RATES_DRIFT));
+  PetscCall(SPHComputeRatesVec_Private(sph, t + dt, U, vt->Fd, SPH_RATES_DRIFT));
   PetscCall(TSSPHVerletHalfDrift(sph, U, dt, vt->Fd)); /* the rest of Q with the rates at x^{n+1}, v^{n+1} */
   PetscCall(TSSPHVerletReturn(sph, U));
   PetscCall(TSPostStage(ts, t + dt, 0, &U));
