@@ -412,6 +412,16 @@ PetscErrorCode SPHComputeFront(SPH sph, PetscInt dir, PetscReal *front)
   PetscFunctionReturn(0);
 }
 
+/* The floor the deposit and the failure line are measured from: the bottom of the first tank, or
+   the domain's lower side. */
+static PetscReal SPHFloor(SPH sph)
+{
+  const PetscInt up = sph->dim - 1;
+  for (PetscInt b = 0; b < sph->nbodies; b++)
+    if (sph->bodies[b].kind == SPH_BODY_WALL && sph->bodies[b].shape == SPH_SHAPE_TANK) return sph->bodies[b].lower[up];
+  return sph->domain_lo[up];
+}
+
 PetscErrorCode SPHComputeDeposit(SPH sph, PetscReal dx, PetscReal hmin, SPHDeposit *dep)
 {
   MPI_Comm   comm = PetscObjectComm((PetscObject)sph);
@@ -424,12 +434,7 @@ PetscErrorCode SPHComputeDeposit(SPH sph, PetscReal dx, PetscReal hmin, SPHDepos
   PetscCheck(dx > 0, comm, PETSC_ERR_ARG_OUTOFRANGE, "SPHComputeDeposit: column width %g must be > 0", (double)dx);
   dep->dx    = dx;
   dep->x0    = sph->domain_lo[0];
-  dep->floor = sph->domain_lo[up];
-  for (PetscInt b = 0; b < sph->nbodies; b++)
-    if (sph->bodies[b].kind == SPH_BODY_WALL && sph->bodies[b].shape == SPH_SHAPE_TANK) {
-      dep->floor = sph->bodies[b].lower[up];
-      break;
-    }
+  dep->floor = SPHFloor(sph);
   dep->ncol = (PetscInt)PetscCeilReal((sph->domain_hi[0] - sph->domain_lo[0]) / dx);
   PetscCall(PetscCalloc1(dep->ncol, &dep->profile_h));
   std::vector<PetscReal> top(dep->ncol, PETSC_MIN_REAL);
@@ -478,16 +483,13 @@ PetscErrorCode SPHComputeFailureLine(SPH sph, PetscReal dx, PetscReal eps, SPHFa
   PetscReal *state, ztop = PETSC_MIN_REAL, gtop;
   PetscInt  *body;
   const PetscInt dim = sph->dim, bs = sph->bs, up = dim - 1;
-  SPHDeposit     dep;
 
   PetscFunctionBegin;
   PetscCheck(dx > 0, comm, PETSC_ERR_ARG_OUTOFRANGE, "SPHComputeFailureLine: row height %g must be > 0", (double)dx);
   PetscCheck(sph->has_solid, comm, PETSC_ERR_ARG_WRONGSTATE, "SPHComputeFailureLine: the case has no solid body");
-  PetscCall(SPHComputeDeposit(sph, dx, dx, &dep));
   fl->dx    = dx;
   fl->eps   = eps;
-  fl->floor = dep.floor;
-  PetscCall(SPHDepositDestroy(&dep));
+  fl->floor = SPHFloor(sph);
   fl->nrow = (PetscInt)PetscCeilReal((sph->domain_hi[up] - fl->floor) / dx);
   PetscCall(PetscMalloc1(fl->nrow, &fl->x));
   std::vector<PetscReal> xmin(fl->nrow, PETSC_MAX_REAL);
