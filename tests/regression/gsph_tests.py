@@ -109,18 +109,25 @@ def test_hydrostatic():
         fail("hydrostatic pressure or residual velocity outside the bar")
 
 
+def collapse_run(name, dp, interval, tag, ranks=1):
+    """Run a soil example at spacing dp with HDF5 output every interval; returns the output
+    directory, the summary and gsph-post collapse's diagnostics."""
+    d = fresh(tag)
+    s = os.path.join(d, "summary.json")
+    run(case(name) + ["-sph_dp", str(dp), "-sph_output_interval", str(interval), "-sph_output_format", "hdf5",
+                      "-sph_output_dir", d, "-sph_summary", s, "-sph_monitor", "0"], ranks=ranks)
+    p = subprocess.run([A.post, "collapse", d, "--dp", str(dp), "--json", os.path.join(d, "collapse.json")], capture_output=True, text=True)
+    print(p.stdout, p.stderr)
+    if p.returncode:
+        fail("gsph-post collapse %s failed" % d)
+    return d, summary(s), json.load(open(os.path.join(d, "collapse.json")))
+
+
 def test_collapse2d():
     """REFERENCES.md 3 at CI resolution (dp = 4 mm): the core by the wall keeps the full height
     (+- 1 dp), run-out in [0.30, 0.45] m, KE < 1e-3 of the initial potential energy by t = 1 s, mass
     exact, no particle through a wall. The failure-line angle is measured and printed."""
-    d = fresh("collapse2d")
-    s = os.path.join(d, "summary.json")
-    run(case("aluminium_bars2d.yaml") + ["-sph_dp", "0.004", "-sph_output_interval", "0.1", "-sph_output_format", "hdf5",
-                                         "-sph_output_dir", d, "-sph_summary", s, "-sph_monitor", "0"])
-    S = summary(s)
-    p = subprocess.run([A.post, "collapse", d, "--dp", "0.004", "--json", os.path.join(d, "collapse.json")], capture_output=True, text=True)
-    print(p.stdout, p.stderr)
-    c = json.load(open(os.path.join(d, "collapse.json")))
+    d, S, c = collapse_run("aluminium_bars2d.yaml", 0.004, 0.1, "collapse2d")
     with h5py.File(sorted(os.path.join(d, "h5", f) for f in os.listdir(os.path.join(d, "h5")))[0], "r") as h:
         soil = np.asarray(h["/particle_fields/kind"]).ravel() == 2
         pe0 = float(np.sum(np.asarray(h["/particle_fields/mass"]).ravel()[soil] * 9.81 * np.asarray(h["/particles/position"])[soil, 1]))
@@ -157,13 +164,7 @@ def test_soil_collapse_2d3d():
     dp = 0.01
     prof = {}
     for name, ranks in (("soil_collapse2d.yaml", 1), ("soil_collapse3d.yaml", 2)):
-        d = fresh("cmp_" + name)
-        s = os.path.join(d, "summary.json")
-        run(case(name) + ["-sph_dp", str(dp), "-sph_output_interval", "0.5", "-sph_output_format", "hdf5", "-sph_output_dir", d,
-                          "-sph_summary", s, "-sph_monitor", "0"], ranks=ranks)
-        S = summary(s)
-        subprocess.run([A.post, "collapse", d, "--dp", str(dp), "--json", os.path.join(d, "c.json")], capture_output=True, text=True, check=True)
-        c = json.load(open(os.path.join(d, "c.json")))
+        d, S, c = collapse_run(name, dp, 0.5, "cmp_" + name, ranks)
         prof[name] = (np.array(c["profile_x"]), np.array(c["profile_h"]), c["runout"], S)
         print("%-22s run-out %.3f m, core %.3f m, steepest slope %.1f deg, KE %.2e J, wall violations %d"
               % (name, c["runout"], c["core_height"], c["max_slope_deg"], S["kinetic_energy"], S["wall_violations"]))
@@ -219,14 +220,7 @@ def test_elastic_beam3d():
 def test_soil_collapse2d():
     """REFERENCES.md 4 in 2D at CI resolution (dp = 4 mm): no particle through a wall, the flow stops
     (KE < 1e-3 of the initial potential energy by t = 1 s), no deposit slope steeper than phi = 45 deg."""
-    d = fresh("soil2d")
-    s = os.path.join(d, "summary.json")
-    run(case("soil_collapse2d.yaml") + ["-sph_dp", "0.004", "-sph_output_interval", "0.25", "-sph_output_format", "hdf5",
-                                        "-sph_output_dir", d, "-sph_summary", s, "-sph_monitor", "0"])
-    S = summary(s)
-    p = subprocess.run([A.post, "collapse", d, "--dp", "0.004", "--json", os.path.join(d, "collapse.json")], capture_output=True, text=True)
-    print(p.stdout, p.stderr)
-    c = json.load(open(os.path.join(d, "collapse.json")))
+    d, S, c = collapse_run("soil_collapse2d.yaml", 0.004, 0.25, "soil2d")
     pe0 = 0.2 * 0.1 * 1850 * 9.81 * 0.05
     ratio = S["kinetic_energy"] / pe0
     print("run-out %.3f m, steepest slope %.1f deg, KE/PE0 %.2e, wall violations %d" % (c["runout"], c["max_slope_deg"], ratio, S["wall_violations"]))
