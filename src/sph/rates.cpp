@@ -21,15 +21,15 @@
 
 /* What a particle's neighbours read of it, packed in one record so the pair loop streams one
    array: x(3) v(3) rho p/rho^2 c h m v_eff(3) kind pad (128 bytes), and for solid cases also the
-   stress over rho^2 (6) and padding (192 bytes). */
+   stress over rho^2 (6) and padding (192 bytes), and where the phase needs the artificial stress
+   (the accelerations) its tensor R (6) and the particle spacing (256 bytes). */
 enum { Q_X = 0, Q_V = 3, Q_RHO = 6, Q_PR = 7, Q_C = 8, Q_H = 9, Q_M = 10, Q_VE = 11, Q_KIND = 14, Q_STRIDE = 16, Q_SIG = 16, Q_SSTRIDE = 24, Q_ART = 24, Q_DP = 30, Q_ASTRIDE = 32 };
 
-static void PackNeighbourData(SPH sph, PetscBool stress)
+static void PackNeighbourData(SPH sph, PetscBool stress, PetscBool art)
 {
   const PetscInt   dim = sph->dim, bs = sph->bs, nt = sph->nown + sph->nghost;
   const PetscReal *X = sph->X.data(), *D = sph->D.data(), *M = sph->M.data(), *H = sph->H.data();
   const PetscInt  *B = sph->B.data();
-  const PetscBool  art    = (PetscBool)(stress && sph->art_eps > 0);
   const size_t     stride = art ? Q_ASTRIDE : (stress ? Q_SSTRIDE : Q_STRIDE);
   sph->Q.resize((size_t)nt * stride);
   PetscReal *Q = sph->Q.data();
@@ -206,7 +206,7 @@ static void SolidRates(SPH sph, const Kernel K, PetscReal t, PetscReal *F, Petsc
   const PetscReal      damp = (t < sph->damping_end) ? sph->damping_coeff : 0.0;
   const PetscReal      g[3] = {sph->gravity[0], sph->gravity[1], sph->gravity[2]};
   const PetscBool      correct = sph->gradient_correction, symav = sph->av_expansion;
-  const PetscReal      aeps = sph->art_eps, an = sph->art_n;
+  const PetscReal      aeps = PHASE == SPH_RATES_DRIFT ? 0.0 : sph->art_eps, an = sph->art_n; /* the drift has no momentum */
   const size_t         qs   = aeps > 0 ? Q_ASTRIDE : Q_SSTRIDE;
   /* Voigt index of the tensor component (a, b): xx yy zz xy yz xz */
   static const int     vi[3][3] = {{0, 3, 5}, {3, 1, 4}, {5, 4, 2}};
@@ -286,12 +286,12 @@ template <class Kernel, int PHASE>
 static void RatesPhase(SPH sph, const Kernel K, PetscReal t, PetscReal *F, PetscReal *amax, PetscInt64 *pairs)
 {
   if (sph->has_solid) {
-    PackNeighbourData(sph, PETSC_TRUE);
+    PackNeighbourData(sph, PETSC_TRUE, (PetscBool)(PHASE != SPH_RATES_DRIFT && sph->art_eps > 0));
     if (sph->dim == 2) SolidRates<Kernel, 2, PHASE>(sph, K, t, F, amax, pairs);
     else SolidRates<Kernel, 3, PHASE>(sph, K, t, F, amax, pairs);
     return;
   }
-  PackNeighbourData(sph, PETSC_FALSE);
+  PackNeighbourData(sph, PETSC_FALSE, PETSC_FALSE);
   if (sph->dim == 2) FluidRates<Kernel, 2, PHASE>(sph, K, t, F, amax, pairs);
   else FluidRates<Kernel, 3, PHASE>(sph, K, t, F, amax, pairs);
 }
