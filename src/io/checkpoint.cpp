@@ -1,7 +1,8 @@
 /*
    Checkpoint and restart (PETSc HDF5 viewer, one file for all ranks).
 
-   File layout (format version 1):
+   File layout (format version 2; version 1 differs only in /series/history, 4 values per output
+   time instead of 5, and is read with the failure-line angle unknown, NaN):
      /                    attributes: gsph_checkpoint (format version), gsph_version, dim, bs,
                           nranks, nbodies, bodies (names), nparticles, time, step, dt, amax,
                           next_output, output_count, mass0, hmax, next_id, wall_violations,
@@ -25,6 +26,7 @@
 */
 #include "io.h"
 #include <petscviewerhdf5.h>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <string>
@@ -34,7 +36,7 @@
   #error "GSPH checkpoints assume real double precision PETSc (PetscScalar == PetscReal == double)"
 #endif
 
-#define SPH_CHECKPOINT_VERSION 1
+#define SPH_CHECKPOINT_VERSION 2
 
 /* ids are stored as binary64 reals, exact below 2^53 */
 #define SPH_CHECKPOINT_ID_MAX ((PetscInt64)1 << 53)
@@ -275,7 +277,7 @@ PetscErrorCode SPHCheckpointRead_Private(SPH sph, const char file[])
     PetscCheck(has, comm, PETSC_ERR_FILE_UNEXPECTED, "-sph_restart %s: not a GSPH checkpoint (an HDF5 file without the gsph_checkpoint attribute)", file);
   }
   PetscCall(ReadAttr(comm, viewer, file, "gsph_checkpoint", PETSC_INT, &version));
-  PetscCheck(version == SPH_CHECKPOINT_VERSION, comm, PETSC_ERR_FILE_UNEXPECTED, "-sph_restart %s: checkpoint format %" PetscInt_FMT ", this GSPH reads format %d", file, version, SPH_CHECKPOINT_VERSION);
+  PetscCheck(version == SPH_CHECKPOINT_VERSION || version == 1, comm, PETSC_ERR_FILE_UNEXPECTED, "-sph_restart %s: checkpoint format %" PetscInt_FMT ", this GSPH reads format %d", file, version, SPH_CHECKPOINT_VERSION);
   PetscCall(ReadAttr(comm, viewer, file, "dim", PETSC_INT, &dim));
   PetscCheck(dim == sph->dim, comm, PETSC_ERR_ARG_INCOMP, "-sph_restart %s: the checkpoint is %" PetscInt_FMT "D, but -sph_dim is %" PetscInt_FMT, file, dim, sph->dim);
   PetscCall(ReadAttr(comm, viewer, file, "bs", PETSC_INT, &bs));
@@ -300,6 +302,14 @@ PetscErrorCode SPHCheckpointRead_Private(SPH sph, const char file[])
   PetscCall(ReadAttr(comm, viewer, file, "n_history", PETSC_LONG, &nh));
   PetscCall(ReadArrayAll(comm, viewer, file, "/series", "output_times", (PetscInt)nt, sph->output_times));
   PetscCall(ReadArrayAll(comm, viewer, file, "/series", "history", (PetscInt)nh, sph->history));
+  if (version == 1) { /* (t, kinetic, potential, front) records: the failure-line angle was not kept */
+    std::vector<PetscReal> h4;
+    h4.swap(sph->history);
+    for (size_t i = 0; i + 4 <= h4.size(); i += 4) {
+      sph->history.insert(sph->history.end(), h4.begin() + i, h4.begin() + i + 4);
+      sph->history.push_back(NAN);
+    }
+  }
 
   /* this rank's slice: as saved on the same number of ranks, else an even share */
   if (nranks == size) {

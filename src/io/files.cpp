@@ -11,6 +11,14 @@
 #include <sys/stat.h>
 #include <sys/types.h>
 
+const char *const SPHOutputFields_Private[SPH_OUTPUT_NFIELDS] = {"velocity", "density", "pressure", "mass", "h", "id", "body", "kind", "rank", "stress", "plastic_strain", "displacement"};
+
+int SPHOutputComponents_Private(const char name[])
+{
+  if (!strcmp(name, "stress")) return 6;
+  return (!strcmp(name, "velocity") || !strcmp(name, "position") || !strcmp(name, "displacement")) ? 3 : 1;
+}
+
 PetscErrorCode SPHFileCommit_Private(MPI_Comm comm, const char tmp[], const char final[])
 {
   PetscMPIInt rank, size;

@@ -20,20 +20,11 @@
 #include <cstring>
 #include <vector>
 
-static const char *const H5Fields[] = {"velocity", "density", "pressure", "mass", "h", "id", "body", "kind", "rank", "stress", "plastic_strain", "displacement"};
-#define H5_NFIELDS ((int)(sizeof(H5Fields) / sizeof(H5Fields[0])))
-
-static int H5Components(const char name[])
-{
-  if (!strcmp(name, "stress")) return 6; /* symmetric tensor xx yy zz xy yz xz (VTK's order) */
-  return (!strcmp(name, "velocity") || !strcmp(name, "position") || !strcmp(name, "displacement")) ? 3 : 1;
-}
-
 /* View one solver field as a plain MPI Vec named name in the current group, padded to nc components. */
 static PetscErrorCode ViewField(SPH sph, PetscViewer viewer, const char field[], const char name[], PetscInt n, std::vector<PetscScalar> &buf)
 {
   MPI_Comm         comm = PetscObjectComm((PetscObject)sph);
-  const int        nc   = H5Components(field);
+  const int        nc   = SPHOutputComponents_Private(field);
   PetscInt         np, bs;
   const PetscReal *v;
   Vec              x;
@@ -127,11 +118,11 @@ static int WriteXMF(const char path[], const std::vector<PetscReal> &times, cons
     fprintf(fp, "        </Topology>\n        <Geometry GeometryType=\"XYZ\">\n");
     XMFDataItem(fp, "          ", N, 3, "Float", (int)sizeof(PetscScalar), k, "/particles/position");
     fprintf(fp, "        </Geometry>\n");
-    for (int f = 0; f < H5_NFIELDS; f++) {
+    for (int f = 0; f < SPH_OUTPUT_NFIELDS; f++) {
       char dataset[128];
-      const int nc = H5Components(H5Fields[f]);
-      snprintf(dataset, sizeof(dataset), "/particle_fields/%s", H5Fields[f]);
-      fprintf(fp, "        <Attribute Name=\"%s\" AttributeType=\"%s\" Center=\"Node\">\n", H5Fields[f], nc == 3 ? "Vector" : (nc == 6 ? "Tensor6" : "Scalar"));
+      const int nc = SPHOutputComponents_Private(SPHOutputFields_Private[f]);
+      snprintf(dataset, sizeof(dataset), "/particle_fields/%s", SPHOutputFields_Private[f]);
+      fprintf(fp, "        <Attribute Name=\"%s\" AttributeType=\"%s\" Center=\"Node\">\n", SPHOutputFields_Private[f], nc == 3 ? "Vector" : (nc == 6 ? "Tensor6" : "Scalar"));
       XMFDataItem(fp, "          ", N, nc, "Float", (int)sizeof(PetscScalar), k, dataset);
       fprintf(fp, "        </Attribute>\n");
     }
@@ -192,7 +183,7 @@ PetscErrorCode SPHOutputHDF5_Private(SPH sph)
   }
   PetscCall(PetscViewerHDF5PopGroup(viewer));
   PetscCall(PetscViewerHDF5PushGroup(viewer, "/particle_fields"));
-  for (int f = 0; f < H5_NFIELDS; f++) PetscCall(ViewField(sph, viewer, H5Fields[f], H5Fields[f], n, buf));
+  for (int f = 0; f < SPH_OUTPUT_NFIELDS; f++) PetscCall(ViewField(sph, viewer, SPHOutputFields_Private[f], SPHOutputFields_Private[f], n, buf));
   PetscCall(PetscViewerHDF5PopGroup(viewer));
   PetscCall(PetscViewerDestroy(&viewer));
   PetscCall(SPHFileCommit_Private(comm, tmp, file));

@@ -16,21 +16,10 @@
 #include <cstring>
 #include <vector>
 
-/* Point data arrays of the output, in file order. */
-static const char *const VTKFields[] = {"velocity", "density", "pressure", "mass", "h", "id", "body", "kind", "rank", "stress", "plastic_strain", "displacement"};
-#define VTK_NFIELDS ((int)(sizeof(VTKFields) / sizeof(VTKFields[0])))
-
 static const char *VTKByteOrder(void)
 {
   const uint16_t one = 1;
   return *(const unsigned char *)&one ? "LittleEndian" : "BigEndian";
-}
-
-/* Components in the file of an output field (vectors are padded to 3). */
-static int VTKComponents(const char name[])
-{
-  if (!strcmp(name, "stress")) return 6; /* symmetric tensor xx yy zz xy yz xz (VTK's order) */
-  return (!strcmp(name, "velocity") || !strcmp(name, "position") || !strcmp(name, "displacement")) ? 3 : 1;
 }
 
 /* fwrite that remembers the first failure in *err */
@@ -81,9 +70,9 @@ static PetscErrorCode WritePiece(SPH sph, const char path[], int *err)
   fprintf(fp, "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"%s\" header_type=\"UInt64\">\n", VTKByteOrder());
   fprintf(fp, "  <UnstructuredGrid>\n    <Piece NumberOfPoints=\"%lld\" NumberOfCells=\"%lld\">\n", (long long)n, (long long)n);
   fprintf(fp, "      <PointData Scalars=\"density\" Vectors=\"velocity\">\n");
-  for (int f = 0; f < VTK_NFIELDS; f++) {
-    const int nc = VTKComponents(VTKFields[f]);
-    fprintf(fp, "        <DataArray type=\"Float64\" Name=\"%s\" NumberOfComponents=\"%d\" format=\"appended\" offset=\"%llu\"/>\n", VTKFields[f], nc, (unsigned long long)off);
+  for (int f = 0; f < SPH_OUTPUT_NFIELDS; f++) {
+    const int nc = SPHOutputComponents_Private(SPHOutputFields_Private[f]);
+    fprintf(fp, "        <DataArray type=\"Float64\" Name=\"%s\" NumberOfComponents=\"%d\" format=\"appended\" offset=\"%llu\"/>\n", SPHOutputFields_Private[f], nc, (unsigned long long)off);
     off += sizeof(uint64_t) + (uint64_t)n * nc * sizeof(double);
   }
   fprintf(fp, "      </PointData>\n      <Points>\n");
@@ -96,7 +85,7 @@ static PetscErrorCode WritePiece(SPH sph, const char path[], int *err)
   off += sizeof(uint64_t) + (uint64_t)n * sizeof(int64_t);
   fprintf(fp, "        <DataArray type=\"UInt8\" Name=\"types\" format=\"appended\" offset=\"%llu\"/>\n", (unsigned long long)off);
   fprintf(fp, "      </Cells>\n    </Piece>\n  </UnstructuredGrid>\n  <AppendedData encoding=\"raw\">\n   _");
-  for (int f = 0; f < VTK_NFIELDS; f++) PetscCall(PutFieldBlock(sph, fp, VTKFields[f], n, VTKComponents(VTKFields[f]), buf, err));
+  for (int f = 0; f < SPH_OUTPUT_NFIELDS; f++) PetscCall(PutFieldBlock(sph, fp, SPHOutputFields_Private[f], n, SPHOutputComponents_Private(SPHOutputFields_Private[f]), buf, err));
   PetscCall(PutFieldBlock(sph, fp, "position", n, 3, buf, err));
   {
     std::vector<int64_t> conn(n);
@@ -126,7 +115,7 @@ static int WritePVTU(const char path[], PetscInt k, PetscMPIInt size)
   if (!fp) return errno ? errno : EIO;
   fprintf(fp, "<?xml version=\"1.0\"?>\n<VTKFile type=\"PUnstructuredGrid\" version=\"1.0\" byte_order=\"%s\" header_type=\"UInt64\">\n", VTKByteOrder());
   fprintf(fp, "  <PUnstructuredGrid GhostLevel=\"0\">\n    <PPointData Scalars=\"density\" Vectors=\"velocity\">\n");
-  for (int f = 0; f < VTK_NFIELDS; f++) fprintf(fp, "      <PDataArray type=\"Float64\" Name=\"%s\" NumberOfComponents=\"%d\"/>\n", VTKFields[f], VTKComponents(VTKFields[f]));
+  for (int f = 0; f < SPH_OUTPUT_NFIELDS; f++) fprintf(fp, "      <PDataArray type=\"Float64\" Name=\"%s\" NumberOfComponents=\"%d\"/>\n", SPHOutputFields_Private[f], SPHOutputComponents_Private(SPHOutputFields_Private[f]));
   fprintf(fp, "    </PPointData>\n    <PPoints>\n      <PDataArray type=\"Float64\" Name=\"Points\" NumberOfComponents=\"3\"/>\n    </PPoints>\n");
   for (PetscMPIInt r = 0; r < size; r++) fprintf(fp, "    <Piece Source=\"vtk/particles_%06lld_%04d.vtu\"/>\n", (long long)k, (int)r);
   fprintf(fp, "  </PUnstructuredGrid>\n</VTKFile>\n");

@@ -20,15 +20,15 @@ static PetscErrorCode SPHMaterialSetFromOptions_Fluid(SPH sph, SPHBody *b)
   PetscFunctionBegin;
   PetscOptionsBegin(PetscObjectComm((PetscObject)sph), b->prefix, "Fluid material (WCSPH, Tait EOS)", "SPH");
   PetscCall(PetscSNPrintf(opt, sizeof(opt), "-%s_density", b->name));
-  PetscCall(PetscOptionsReal("-density", "Reference density rho0 [kg/m^3] (required)", "SPHMaterialSetDensity", rho0, &rho0, &set));
+  PetscCall(PetscOptionsReal("-density", "Reference density rho0 [kg/m^3] (required)", "None", rho0, &rho0, &set));
   PetscCheck(set, PetscObjectComm((PetscObject)sph), PETSC_ERR_ARG_WRONG, "body %s: missing required option %s (reference density, kg/m^3)", b->name, opt);
   PetscCheck(rho0 > 0, PetscObjectComm((PetscObject)sph), PETSC_ERR_ARG_OUTOFRANGE, "body %s: %s %g must be > 0", b->name, opt, (double)rho0);
   PetscCall(PetscSNPrintf(opt, sizeof(opt), "-%s_sound_speed", b->name));
-  PetscCall(PetscOptionsReal("-sound_speed", "Reference sound speed c0 [m/s] (required; >= 10 sqrt(g H) for < 1% compression)", "SPHMaterialSetSoundSpeed", c0, &c0, &set));
+  PetscCall(PetscOptionsReal("-sound_speed", "Reference sound speed c0 [m/s] (required; >= 10 sqrt(g H) for < 1% compression)", "None", c0, &c0, &set));
   PetscCheck(set, PetscObjectComm((PetscObject)sph), PETSC_ERR_ARG_WRONG, "body %s: missing required option %s (m/s)", b->name, opt);
   PetscCheck(c0 > 0, PetscObjectComm((PetscObject)sph), PETSC_ERR_ARG_OUTOFRANGE, "body %s: %s %g must be > 0", b->name, opt, (double)c0);
   PetscCall(PetscSNPrintf(opt, sizeof(opt), "-%s_tait_gamma", b->name));
-  PetscCall(PetscOptionsReal("-tait_gamma", "Tait exponent gamma [-]", "SPHMaterialSetTaitGamma", gamma, &gamma, NULL));
+  PetscCall(PetscOptionsReal("-tait_gamma", "Tait exponent gamma [-]", "None", gamma, &gamma, NULL));
   PetscCheck(gamma >= 1, PetscObjectComm((PetscObject)sph), PETSC_ERR_ARG_OUTOFRANGE, "body %s: %s %g must be >= 1", b->name, opt, (double)gamma);
   PetscOptionsEnd();
   b->p.rho0  = rho0;

@@ -22,11 +22,11 @@ static PetscErrorCode ReadElastic(SPH sph, SPHBody *b)
 
   PetscFunctionBegin;
   PetscOptionsBegin(comm, b->prefix, "Elastic solid", "SPH");
-  PetscCall(PetscOptionsReal("-density", "Reference density rho0 [kg/m^3] (required)", "SPHMaterialSetDensity", rho0, &rho0, &sr));
-  PetscCall(PetscOptionsReal("-youngs_modulus", "Young's modulus E [Pa] (give two of E, nu, K, G)", "SPHMaterialSetElastic", E, &E, &sE));
-  PetscCall(PetscOptionsReal("-poisson_ratio", "Poisson's ratio nu [-], in (-1, 0.5)", "SPHMaterialSetElastic", nu, &nu, &snu));
-  PetscCall(PetscOptionsReal("-bulk_modulus", "Bulk modulus K [Pa]", "SPHMaterialSetElastic", K, &K, &sK));
-  PetscCall(PetscOptionsReal("-shear_modulus", "Shear modulus G [Pa]", "SPHMaterialSetElastic", G, &G, &sG));
+  PetscCall(PetscOptionsReal("-density", "Reference density rho0 [kg/m^3] (required)", "None", rho0, &rho0, &sr));
+  PetscCall(PetscOptionsReal("-youngs_modulus", "Young's modulus E [Pa] (give two of E, nu, K, G)", "None", E, &E, &sE));
+  PetscCall(PetscOptionsReal("-poisson_ratio", "Poisson's ratio nu [-], in (-1, 0.5)", "None", nu, &nu, &snu));
+  PetscCall(PetscOptionsReal("-bulk_modulus", "Bulk modulus K [Pa]", "None", K, &K, &sK));
+  PetscCall(PetscOptionsReal("-shear_modulus", "Shear modulus G [Pa]", "None", G, &G, &sG));
   PetscOptionsEnd();
   PetscCheck(sr, comm, PETSC_ERR_ARG_WRONG, "body %s: missing required option -%sdensity (kg/m^3)", b->name, b->prefix);
   PetscCheck(rho0 > 0, comm, PETSC_ERR_ARG_OUTOFRANGE, "body %s: -%sdensity %g must be > 0", b->name, b->prefix, (double)rho0);
@@ -75,10 +75,10 @@ PetscErrorCode SPHMaterialSetFromOptions_DruckerPrager(SPH sph, SPHBody *b)
   PetscFunctionBegin;
   PetscCall(ReadElastic(sph, b));
   PetscOptionsBegin(comm, b->prefix, "Drucker-Prager soil", "SPH");
-  PetscCall(PetscOptionsReal("-cohesion", "Cohesion c [Pa] (required, >= 0)", "SPHMaterialSetCohesion", c, &c, &sc));
-  PetscCall(PetscOptionsReal("-friction_angle", "Friction angle phi [deg] (required), in [0, 90)", "SPHMaterialSetFrictionAngle", phi, &phi, &sphi));
-  PetscCall(PetscOptionsReal("-dilatancy_angle", "Dilatancy angle psi [deg], 0 <= psi <= phi (psi = phi: associated flow)", "SPHMaterialSetDilatancyAngle", psi, &psi, NULL));
-  PetscCall(PetscOptionsEList("-dp_cone", "Drucker-Prager cone matched to Mohr-Coulomb: planestrain (default in 2D), compression (default in 3D), extension, inscribed", "SPHMaterialSetCone", SPHDPCones, 4, SPHDPCones[cone], &cone, NULL));
+  PetscCall(PetscOptionsReal("-cohesion", "Cohesion c [Pa] (required, >= 0)", "None", c, &c, &sc));
+  PetscCall(PetscOptionsReal("-friction_angle", "Friction angle phi [deg] (required), in [0, 90)", "None", phi, &phi, &sphi));
+  PetscCall(PetscOptionsReal("-dilatancy_angle", "Dilatancy angle psi [deg], 0 <= psi <= phi (psi = phi: associated flow)", "None", psi, &psi, NULL));
+  PetscCall(PetscOptionsEList("-dp_cone", "Drucker-Prager cone matched to Mohr-Coulomb: planestrain (default in 2D), compression (default in 3D), extension, inscribed", "None", SPHDPCones, 4, SPHDPCones[cone], &cone, NULL));
   PetscOptionsEnd();
   PetscCheck(sc, comm, PETSC_ERR_ARG_WRONG, "body %s: missing required option -%scohesion (Pa)", b->name, b->prefix);
   PetscCheck(sphi, comm, PETSC_ERR_ARG_WRONG, "body %s: missing required option -%sfriction_angle (deg)", b->name, b->prefix);

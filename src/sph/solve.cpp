@@ -567,9 +567,18 @@ static PetscErrorCode SPHMonitorDefault(SPH sph)
   PetscFunctionReturn(0);
 }
 
+/* the finest spacing of the solid bodies: the column width and row height of the soil diagnostics */
+static PetscReal SPHSolidSpacing_Private(SPH sph)
+{
+  PetscReal dpmin = PETSC_MAX_REAL;
+  for (PetscInt b = 0; b < sph->nbodies; b++)
+    if (sph->bodies[b].kind == SPH_BODY_SOLID) dpmin = PetscMin(dpmin, sph->bodies[b].dp);
+  return dpmin;
+}
+
 PetscErrorCode SPHWriteOutput(SPH sph)
 {
-  PetscReal front = 0;
+  PetscReal front = 0, angle = NAN;
   SPHDiagnostics dg;
 
   PetscFunctionBegin;
@@ -577,10 +586,17 @@ PetscErrorCode SPHWriteOutput(SPH sph)
   PetscCall(SPHPrepareStep_Private(sph));
   PetscCall(SPHGetDiagnostics(sph, &dg));
   if (dg.nmoving) PetscCall(SPHComputeFront(sph, 0, &front));
+  if (sph->has_solid) { /* the failure line as it develops: the primary failure plane, then its retrogression */
+    SPHFailureLine fl = {0, 0, 0, 0, NULL, 0};
+    PetscCall(SPHComputeFailureLine(sph, SPHSolidSpacing_Private(sph), sph->failure_eps, &fl));
+    angle = fl.angle_deg;
+    PetscCall(SPHFailureLineDestroy(&fl));
+  }
   sph->history.push_back(sph->time);
   sph->history.push_back(dg.kinetic);
   sph->history.push_back(dg.potential);
   sph->history.push_back(front);
+  sph->history.push_back(angle);
   sph->output_times.push_back(sph->time);
   if (sph->output_vtk) PetscCall(SPHOutputVTK_Private(sph));
   if (sph->output_hdf5) PetscCall(SPHOutputHDF5_Private(sph));
@@ -696,9 +712,7 @@ PetscErrorCode SPHWriteSummary(SPH sph, const char file[])
   SPHFailureLine fl  = {0, 0, 0, 0, NULL, 0};
   if (sph->has_solid) {
     /* columns one particle spacing wide, deposits counted from 2 mm (REFERENCES.md 3) or one spacing */
-    PetscReal dpmin = PETSC_MAX_REAL;
-    for (PetscInt b = 0; b < sph->nbodies; b++)
-      if (sph->bodies[b].kind == SPH_BODY_SOLID) dpmin = PetscMin(dpmin, sph->bodies[b].dp);
+    const PetscReal dpmin = SPHSolidSpacing_Private(sph);
     PetscCall(SPHComputeDeposit(sph, dpmin, PetscMax(0.002, dpmin), &dep));
     PetscCall(SPHComputeFailureLine(sph, dpmin, sph->failure_eps, &fl));
   }
@@ -734,11 +748,16 @@ PetscErrorCode SPHWriteSummary(SPH sph, const char file[])
       fprintf(fp, "]},\n");
     }
     {
-      static const char *hname[SPH_HISTORY_RECORD] = {"time", "kinetic_energy", "potential_energy", "front"};
+      static const char *hname[SPH_HISTORY_RECORD] = {"time", "kinetic_energy", "potential_energy", "front", "failure_angle_deg"};
       fprintf(fp, "  \"history\": {");
       for (PetscInt c = 0; c < SPH_HISTORY_RECORD; c++) {
+        if (c == SPH_HISTORY_RECORD - 1 && !sph->has_solid) continue; /* no failure line without soil */
         fprintf(fp, "%s\"%s\": [", c ? ", " : "", hname[c]);
-        for (size_t i = 0; i < sph->history.size(); i += SPH_HISTORY_RECORD) fprintf(fp, "%s%.10g", i ? ", " : "", (double)sph->history[i + c]);
+        for (size_t i = 0; i < sph->history.size(); i += SPH_HISTORY_RECORD) {
+          const double v = (double)sph->history[i + c];
+          if (v == v) fprintf(fp, "%s%.10g", i ? ", " : "", v);
+          else fprintf(fp, "%snull", i ? ", " : ""); /* JSON has no NaN */
+        }
         fprintf(fp, "]");
       }
       fprintf(fp, "},\n");

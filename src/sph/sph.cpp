@@ -114,50 +114,50 @@ static PetscErrorCode SPHBodySetFromOptions(SPH sph, SPHBody *b, PetscReal dp_de
   b->open_top = PETSC_TRUE;
   PetscCall(PetscStrcpy(b->material, "fluid"));
   PetscOptionsBegin(comm, b->prefix, "Body", "SPH");
-  PetscCall(PetscOptionsEList("-type", "What the body's particles are: fluid, wall or solid (soil, elastic)", "SPHBodySetType", SPHBodyKinds, 3, SPHBodyKinds[kind], &kind, NULL));
-  PetscCall(PetscOptionsEList("-shape", "Geometry: block (filled box) or tank (wall layers around an open box)", "SPHBodySetShape", SPHShapes, 2, SPHShapes[shape], &shape, NULL));
+  PetscCall(PetscOptionsEList("-type", "What the body's particles are: fluid, wall or solid (soil, elastic)", "None", SPHBodyKinds, 3, SPHBodyKinds[kind], &kind, NULL));
+  PetscCall(PetscOptionsEList("-shape", "Geometry: block (filled box) or tank (wall layers around an open box)", "None", SPHShapes, 2, SPHShapes[shape], &shape, NULL));
   n = sph->dim;
-  PetscCall(PetscOptionsRealArray("-lower", "Lower corner of the box [m] (required)", "SPHBodySetBox", b->lower, &n, &set));
+  PetscCall(PetscOptionsRealArray("-lower", "Lower corner of the box [m] (required)", "None", b->lower, &n, &set));
   PetscCall(PetscSNPrintf(opt, sizeof(opt), "-%slower", b->prefix));
   PetscCheck(set, comm, PETSC_ERR_ARG_WRONG, "body %s: missing required option %s (m, %" PetscInt_FMT " values)", b->name, opt, sph->dim);
   PetscCheck(n == sph->dim, comm, PETSC_ERR_ARG_SIZ, "body %s: %s has %" PetscInt_FMT " values, the dimension is %" PetscInt_FMT, b->name, opt, n, sph->dim);
   n = sph->dim;
-  PetscCall(PetscOptionsRealArray("-upper", "Upper corner of the box [m] (required)", "SPHBodySetBox", b->upper, &n, &set));
+  PetscCall(PetscOptionsRealArray("-upper", "Upper corner of the box [m] (required)", "None", b->upper, &n, &set));
   PetscCall(PetscSNPrintf(opt, sizeof(opt), "-%supper", b->prefix));
   PetscCheck(set, comm, PETSC_ERR_ARG_WRONG, "body %s: missing required option %s (m, %" PetscInt_FMT " values)", b->name, opt, sph->dim);
   PetscCheck(n == sph->dim, comm, PETSC_ERR_ARG_SIZ, "body %s: %s has %" PetscInt_FMT " values, the dimension is %" PetscInt_FMT, b->name, opt, n, sph->dim);
   for (PetscInt d = 0; d < sph->dim; d++)
     PetscCheck(b->upper[d] > b->lower[d], comm, PETSC_ERR_ARG_OUTOFRANGE, "body %s: -%supper[%" PetscInt_FMT "] %g is not above -%slower[%" PetscInt_FMT "] %g", b->name, b->prefix, d, (double)b->upper[d], b->prefix, d, (double)b->lower[d]);
-  PetscCall(PetscOptionsReal("-dp", "Particle spacing [m]", "SPHBodySetSpacing", b->dp, &b->dp, NULL));
+  PetscCall(PetscOptionsReal("-dp", "Particle spacing [m]", "None", b->dp, &b->dp, NULL));
   PetscCall(PetscSNPrintf(opt, sizeof(opt), "-%sdp", b->prefix));
   PetscCheck(b->dp > 0, comm, PETSC_ERR_ARG_OUTOFRANGE, "body %s: particle spacing %s (or -sph_dp) %g must be > 0", b->name, opt, (double)b->dp);
-  PetscCall(PetscOptionsReal("-h_factor", "Smoothing length over particle spacing h/dp [-]", "SPHBodySetSmoothingFactor", b->hfac, &b->hfac, NULL));
+  PetscCall(PetscOptionsReal("-h_factor", "Smoothing length over particle spacing h/dp [-]", "None", b->hfac, &b->hfac, NULL));
   PetscCheck(b->hfac > 0, comm, PETSC_ERR_ARG_OUTOFRANGE, "body %s: smoothing length factor -%sh_factor %g must be > 0 (h <= 0)", b->name, b->prefix, (double)b->hfac);
   n = sph->dim;
-  PetscCall(PetscOptionsRealArray("-velocity", "Initial (fluid) or prescribed (wall) velocity [m/s]", "SPHBodySetVelocity", b->velocity, &n, NULL));
+  PetscCall(PetscOptionsRealArray("-velocity", "Initial (fluid) or prescribed (wall) velocity [m/s]", "None", b->velocity, &n, NULL));
   if (kind == SPH_BODY_SOLID) {
     PetscBool mset;
     b->material[0] = 0;
-    PetscCall(PetscOptionsString("-material", "Material type of a solid (required): elastic or druckerprager", "SPHBodySetMaterial", b->material, b->material, sizeof(b->material), &mset));
+    PetscCall(PetscOptionsString("-material", "Material type of a solid (required): elastic or druckerprager", "None", b->material, b->material, sizeof(b->material), &mset));
     PetscCheck(mset && b->material[0], comm, PETSC_ERR_ARG_WRONG, "body %s is a solid without a material: set -%smaterial elastic or druckerprager", b->name, b->prefix);
   }
   if (kind == SPH_BODY_FLUID) {
-    PetscCall(PetscOptionsString("-material", "Material type (fluid)", "SPHBodySetMaterial", b->material, b->material, sizeof(b->material), NULL));
-    PetscCall(PetscOptionsBool("-hydrostatic", "Start from the hydrostatic density below the block top", "SPHBodySetHydrostatic", b->hydrostatic, &b->hydrostatic, NULL));
+    PetscCall(PetscOptionsString("-material", "Material type (fluid)", "None", b->material, b->material, sizeof(b->material), NULL));
+    PetscCall(PetscOptionsBool("-hydrostatic", "Start from the hydrostatic density below the block top", "None", b->hydrostatic, &b->hydrostatic, NULL));
   } else if (kind == SPH_BODY_SOLID) {
     b->hydrostatic = PETSC_TRUE;
-    PetscCall(PetscOptionsBool("-geostatic", "Start from the geostatic stress (sigma_v = -rho0 g depth, sigma_h = K0 sigma_v, see -k0)", "SPHBodySetGeostatic", b->hydrostatic, &b->hydrostatic, NULL));
+    PetscCall(PetscOptionsBool("-geostatic", "Start from the geostatic stress (sigma_v = -rho0 g depth, sigma_h = K0 sigma_v, see -k0)", "None", b->hydrostatic, &b->hydrostatic, NULL));
     PetscBool fixed = PETSC_FALSE;
-    PetscCall(PetscOptionsBool("-fixed", "Hold the particles in place (v = 0) while their stress follows the neighbours' motion: a clamp of the same material (e.g. a cantilever's built-in end)", "SPHBodySetFixed", fixed, &fixed, NULL));
+    PetscCall(PetscOptionsBool("-fixed", "Hold the particles in place (v = 0) while their stress follows the neighbours' motion: a clamp of the same material (e.g. a cantilever's built-in end)", "None", fixed, &fixed, NULL));
     b->p.fixed = fixed;
     for (PetscInt d = 0; d < sph->dim; d++)
       PetscCheck(!fixed || b->velocity[d] == 0, comm, PETSC_ERR_ARG_INCOMP, "body %s: -%sfixed holds the particles at rest, but -%svelocity[%" PetscInt_FMT "] is %g", b->name, b->prefix, b->prefix, d, (double)b->velocity[d]);
   } else if (kind == SPH_BODY_WALL) {
     PetscReal rho = -1;
-    PetscCall(PetscOptionsEList("-wall_slip", "Wall condition for the fluid: noslip or freeslip", "SPHBodySetWallSlip", SPHWallSlips, 2, SPHWallSlips[slip], &slip, NULL));
-    PetscCall(PetscOptionsInt("-layers", "Number of wall particle layers (default: enough to fill the kernel support)", "SPHBodySetLayers", b->layers, &b->layers, NULL));
-    PetscCall(PetscOptionsBool("-open_top", "Tank without a lid", "SPHBodySetOpenTop", b->open_top, &b->open_top, NULL));
-    PetscCall(PetscOptionsReal("-density", "Reference density of the wall particles' mass, normally the fluid's [kg/m^3] (required)", "SPHBodySetDensity", rho, &rho, &set));
+    PetscCall(PetscOptionsEList("-wall_slip", "Wall condition for the fluid: noslip or freeslip", "None", SPHWallSlips, 2, SPHWallSlips[slip], &slip, NULL));
+    PetscCall(PetscOptionsInt("-layers", "Number of wall particle layers (default: enough to fill the kernel support)", "None", b->layers, &b->layers, NULL));
+    PetscCall(PetscOptionsBool("-open_top", "Tank without a lid", "None", b->open_top, &b->open_top, NULL));
+    PetscCall(PetscOptionsReal("-density", "Reference density of the wall particles' mass, normally the fluid's [kg/m^3] (required)", "None", rho, &rho, &set));
     PetscCall(PetscSNPrintf(opt, sizeof(opt), "-%sdensity", b->prefix));
     PetscCheck(set, comm, PETSC_ERR_ARG_WRONG, "body %s: missing required option %s (kg/m^3)", b->name, opt);
     PetscCheck(rho > 0, comm, PETSC_ERR_ARG_OUTOFRANGE, "body %s: %s %g must be > 0", b->name, opt, (double)rho);
@@ -187,7 +187,7 @@ static PetscErrorCode SPHBodySetFromOptions(SPH sph, SPHBody *b, PetscReal dp_de
          laterally confined elastic nu/(1 - nu) otherwise */
       b->k0 = b->p.model == SPH_MODEL_DRUCKERPRAGER ? 1.0 - PetscSinReal(b->p.phi) : b->p.nu / (1.0 - b->p.nu);
       PetscOptionsBegin(comm, b->prefix, "Solid body: geostatic start", "SPH"); /* a new title: -help prints a (prefix, title) once */
-      PetscCall(PetscOptionsReal("-k0", "Lateral earth pressure coefficient of the geostatic start sigma_h/sigma_v [-] (default: 1 - sin(phi) for Drucker-Prager, nu/(1 - nu) for elastic)", "SPHBodySetGeostatic", b->k0, &b->k0, NULL));
+      PetscCall(PetscOptionsReal("-k0", "Lateral earth pressure coefficient of the geostatic start sigma_h/sigma_v [-] (default: 1 - sin(phi) for Drucker-Prager, nu/(1 - nu) for elastic)", "None", b->k0, &b->k0, NULL));
       PetscOptionsEnd();
       PetscCheck(b->k0 > 0, comm, PETSC_ERR_ARG_OUTOFRANGE, "body %s: -%sk0 %g must be > 0", b->name, b->prefix, (double)b->k0);
     }
@@ -218,69 +218,69 @@ PetscErrorCode SPHSetFromOptions(SPH sph)
   PetscCall(SPHKernelGetTypes(&ntypes, &ktypes));
   PetscObjectOptionsBegin((PetscObject)sph);
   PetscOptionsHeadBegin(PetscOptionsObject, "Domain and physics");
-  PetscCall(PetscOptionsInt("-sph_dim", "Spatial dimension (2: plane, 3)", "SPHSetDimension", sph->dim, &sph->dim, NULL));
+  PetscCall(PetscOptionsInt("-sph_dim", "Spatial dimension (2: plane, 3)", "None", sph->dim, &sph->dim, NULL));
   PetscCheck(sph->dim == 2 || sph->dim == 3, comm, PETSC_ERR_ARG_OUTOFRANGE, "-sph_dim %" PetscInt_FMT " must be 2 or 3", sph->dim);
   n = sph->dim;
-  PetscCall(PetscOptionsRealArray("-sph_domain_lower", "Lower corner of the domain [m] (required); particles leaving the domain are removed", "SPHSetDomain", sph->domain_lo, &n, &set));
+  PetscCall(PetscOptionsRealArray("-sph_domain_lower", "Lower corner of the domain [m] (required); particles leaving the domain are removed", "None", sph->domain_lo, &n, &set));
   PetscCheck(set, comm, PETSC_ERR_ARG_WRONG, "missing required option -sph_domain_lower (m, %" PetscInt_FMT " values)", sph->dim);
   PetscCheck(n == sph->dim, comm, PETSC_ERR_ARG_SIZ, "-sph_domain_lower has %" PetscInt_FMT " values, -sph_dim is %" PetscInt_FMT, n, sph->dim);
   n = sph->dim;
-  PetscCall(PetscOptionsRealArray("-sph_domain_upper", "Upper corner of the domain [m] (required)", "SPHSetDomain", sph->domain_hi, &n, &set));
+  PetscCall(PetscOptionsRealArray("-sph_domain_upper", "Upper corner of the domain [m] (required)", "None", sph->domain_hi, &n, &set));
   PetscCheck(set, comm, PETSC_ERR_ARG_WRONG, "missing required option -sph_domain_upper (m, %" PetscInt_FMT " values)", sph->dim);
   PetscCheck(n == sph->dim, comm, PETSC_ERR_ARG_SIZ, "-sph_domain_upper has %" PetscInt_FMT " values, -sph_dim is %" PetscInt_FMT, n, sph->dim);
   for (PetscInt d = 0; d < sph->dim; d++) PetscCheck(sph->domain_hi[d] > sph->domain_lo[d], comm, PETSC_ERR_ARG_OUTOFRANGE, "-sph_domain_upper[%" PetscInt_FMT "] %g is not above -sph_domain_lower %g", d, (double)sph->domain_hi[d], (double)sph->domain_lo[d]);
   n = sph->dim;
-  PetscCall(PetscOptionsRealArray("-sph_gravity", "Gravity vector [m/s^2]", "SPHSetGravity", sph->gravity, &n, NULL));
-  PetscCall(PetscOptionsEList("-sph_kernel_type", "Smoothing kernel", "SPHSetKernelType", ktypes, ntypes, sph->kernel_type, &n, &flg));
+  PetscCall(PetscOptionsRealArray("-sph_gravity", "Gravity vector [m/s^2]", "None", sph->gravity, &n, NULL));
+  PetscCall(PetscOptionsEList("-sph_kernel_type", "Smoothing kernel", "None", ktypes, ntypes, sph->kernel_type, &n, &flg));
   if (flg) PetscCall(PetscStrcpy(sph->kernel_type, ktypes[n]));
-  PetscCall(PetscOptionsReal("-sph_dp", "Default particle spacing of the bodies [m]", "SPHSetSpacing", dp, &dp, NULL));
-  PetscCall(PetscOptionsReal("-sph_h_factor", "Default smoothing length over spacing h/dp [-]", "SPHSetSmoothingFactor", hfac, &hfac, NULL));
-  PetscCall(PetscOptionsReal("-sph_av_alpha", "Monaghan artificial viscosity alpha [-]", "SPHSetArtificialViscosity", sph->av_alpha, &sph->av_alpha, NULL));
-  PetscCall(PetscOptionsReal("-sph_av_beta", "Monaghan artificial viscosity beta [-]", "SPHSetArtificialViscosity", sph->av_beta, &sph->av_beta, NULL));
+  PetscCall(PetscOptionsReal("-sph_dp", "Default particle spacing of the bodies [m]", "None", dp, &dp, NULL));
+  PetscCall(PetscOptionsReal("-sph_h_factor", "Default smoothing length over spacing h/dp [-]", "None", hfac, &hfac, NULL));
+  PetscCall(PetscOptionsReal("-sph_av_alpha", "Monaghan artificial viscosity alpha [-]", "None", sph->av_alpha, &sph->av_alpha, NULL));
+  PetscCall(PetscOptionsReal("-sph_av_beta", "Monaghan artificial viscosity beta [-]", "None", sph->av_beta, &sph->av_beta, NULL));
   PetscCheck(sph->av_alpha >= 0 && sph->av_beta >= 0, comm, PETSC_ERR_ARG_OUTOFRANGE, "-sph_av_alpha %g and -sph_av_beta %g must be >= 0", (double)sph->av_alpha, (double)sph->av_beta);
-  PetscCall(PetscOptionsReal("-sph_delta", "delta-SPH density diffusion coefficient (Molteni & Colagrossi 2009, Fourtakas 2019 hydrostatic correction; 0: off) [-]", "SPHSetDensityDiffusion", sph->delta, &sph->delta, NULL));
+  PetscCall(PetscOptionsReal("-sph_delta", "delta-SPH density diffusion coefficient (Molteni & Colagrossi 2009, Fourtakas 2019 hydrostatic correction; 0: off) [-]", "None", sph->delta, &sph->delta, NULL));
   PetscCheck(sph->delta >= 0 && sph->delta <= 1, comm, PETSC_ERR_ARG_OUTOFRANGE, "-sph_delta %g is outside [0, 1]", (double)sph->delta);
-  PetscCall(PetscOptionsReal("-sph_damping_coefficient", "Velocity damping rate during relaxation, a -= coeff v [1/s]", "SPHSetDamping", sph->damping_coeff, &sph->damping_coeff, NULL));
-  PetscCall(PetscOptionsReal("-sph_damping_end_time", "Time at which the velocity damping stops [s]", "SPHSetDamping", sph->damping_end, &sph->damping_end, NULL));
+  PetscCall(PetscOptionsReal("-sph_damping_coefficient", "Velocity damping rate during relaxation, a -= coeff v [1/s]", "None", sph->damping_coeff, &sph->damping_coeff, NULL));
+  PetscCall(PetscOptionsReal("-sph_damping_end_time", "Time at which the velocity damping stops [s]", "None", sph->damping_end, &sph->damping_end, NULL));
   PetscCheck(sph->damping_coeff >= 0, comm, PETSC_ERR_ARG_OUTOFRANGE, "-sph_damping_coefficient %g must be >= 0", (double)sph->damping_coeff);
   PetscOptionsHeadEnd();
 
   PetscOptionsHeadBegin(PetscOptionsObject, "Time stepping");
-  PetscCall(PetscOptionsReal("-sph_end_time", "Final time [s] (required)", "SPHSetEndTime", sph->end_time, &sph->end_time, &set));
+  PetscCall(PetscOptionsReal("-sph_end_time", "Final time [s] (required)", "None", sph->end_time, &sph->end_time, &set));
   PetscCheck(set, comm, PETSC_ERR_ARG_WRONG, "missing required option -sph_end_time (s)");
   PetscCheck(sph->end_time > 0, comm, PETSC_ERR_ARG_OUTOFRANGE, "-sph_end_time %g must be > 0", (double)sph->end_time);
-  PetscCall(PetscOptionsInt("-sph_max_steps", "Largest number of steps", "SPHSetMaxSteps", sph->max_steps, &sph->max_steps, NULL));
-  PetscCall(PetscOptionsBool("-sph_av_expansion", "Solids: the linear artificial-viscosity term damps separating pairs as well (a viscosity, not only a shock switch)", "SPHSetArtificialViscosity", sph->av_expansion, &sph->av_expansion, NULL));
-  PetscCall(PetscOptionsReal("-sph_artificial_stress", "Solids: artificial stress epsilon against the tensile instability (Monaghan 2000, Gray et al. 2001; 0.3 typical, 0: off) [-]", "SPHSetArtificialStress", sph->art_eps, &sph->art_eps, NULL));
+  PetscCall(PetscOptionsInt("-sph_max_steps", "Largest number of steps", "None", sph->max_steps, &sph->max_steps, NULL));
+  PetscCall(PetscOptionsBool("-sph_av_expansion", "Solids: the linear artificial-viscosity term damps separating pairs as well (a viscosity, not only a shock switch)", "None", sph->av_expansion, &sph->av_expansion, NULL));
+  PetscCall(PetscOptionsReal("-sph_artificial_stress", "Solids: artificial stress epsilon against the tensile instability (Monaghan 2000, Gray et al. 2001; 0.3 typical, 0: off) [-]", "None", sph->art_eps, &sph->art_eps, NULL));
   PetscCheck(sph->art_eps >= 0 && sph->art_eps <= 1, comm, PETSC_ERR_ARG_OUTOFRANGE, "-sph_artificial_stress %g is outside [0, 1]", (double)sph->art_eps);
-  PetscCall(PetscOptionsReal("-sph_artificial_stress_n", "Solids: exponent n of f = W(r)/W(dp) in the artificial stress [-]", "SPHSetArtificialStress", sph->art_n, &sph->art_n, NULL));
+  PetscCall(PetscOptionsReal("-sph_artificial_stress_n", "Solids: exponent n of f = W(r)/W(dp) in the artificial stress [-]", "None", sph->art_n, &sph->art_n, NULL));
   PetscCheck(sph->art_n > 0, comm, PETSC_ERR_ARG_OUTOFRANGE, "-sph_artificial_stress_n %g must be > 0", (double)sph->art_n);
-  PetscCall(PetscOptionsReal("-sph_hourglass", "Solids: hourglass stiffness xi, each solid pair resists the part of its relative displacement that the displacement gradient does not predict with xi (G_i + G_j) (0: off; 0.005-0.01 for elastic beams) [-]", "SPHSetHourglassControl", sph->hourglass, &sph->hourglass, NULL));
+  PetscCall(PetscOptionsReal("-sph_hourglass", "Solids: hourglass stiffness xi, each solid pair resists the part of its relative displacement that the displacement gradient does not predict with xi (G_i + G_j) (0: off; 0.005-0.01 for elastic beams) [-]", "None", sph->hourglass, &sph->hourglass, NULL));
   PetscCheck(sph->hourglass >= 0 && sph->hourglass <= 10, comm, PETSC_ERR_ARG_OUTOFRANGE, "-sph_hourglass %g is outside [0, 10]", (double)sph->hourglass);
-  PetscCall(PetscOptionsBool("-sph_gradient_correction", "Solids: velocity gradient with the corrected kernel gradient G^-1 grad W (exact for linear fields, also at free surfaces)", "SPHSetGradientCorrection", sph->gradient_correction, &sph->gradient_correction, NULL));
-  PetscCall(PetscOptionsReal("-sph_cfl", "Courant number: dt <= cfl h/(c + |v|) [-], in (0, 1]", "SPHSetCFL", sph->cfl, &sph->cfl, NULL));
+  PetscCall(PetscOptionsBool("-sph_gradient_correction", "Solids: velocity gradient with the corrected kernel gradient G^-1 grad W (exact for linear fields, also at free surfaces)", "None", sph->gradient_correction, &sph->gradient_correction, NULL));
+  PetscCall(PetscOptionsReal("-sph_cfl", "Courant number: dt <= cfl h/(c + |v|) [-], in (0, 1]", "None", sph->cfl, &sph->cfl, NULL));
   PetscCheck(sph->cfl > 0 && sph->cfl <= 1, comm, PETSC_ERR_ARG_OUTOFRANGE, "-sph_cfl %g is outside (0, 1]", (double)sph->cfl);
-  PetscCall(PetscOptionsReal("-sph_cfl_force", "Force condition: dt <= cfl_force sqrt(h/|a|) [-], in (0, 1]", "SPHSetCFL", sph->cfl_force, &sph->cfl_force, NULL));
+  PetscCall(PetscOptionsReal("-sph_cfl_force", "Force condition: dt <= cfl_force sqrt(h/|a|) [-], in (0, 1]", "None", sph->cfl_force, &sph->cfl_force, NULL));
   PetscCheck(sph->cfl_force > 0 && sph->cfl_force <= 1, comm, PETSC_ERR_ARG_OUTOFRANGE, "-sph_cfl_force %g is outside (0, 1]", (double)sph->cfl_force);
-  PetscCall(PetscOptionsReal("-sph_dt_max", "Largest time step [s]", "SPHSetMaxTimeStep", sph->dt_max, &sph->dt_max, NULL));
+  PetscCall(PetscOptionsReal("-sph_dt_max", "Largest time step [s]", "None", sph->dt_max, &sph->dt_max, NULL));
   PetscCheck(sph->dt_max > 0, comm, PETSC_ERR_ARG_OUTOFRANGE, "-sph_dt_max %g must be > 0", (double)sph->dt_max);
-  PetscCall(PetscOptionsReal("-sph_dt", "Fixed time step [s] (default: from the CFL, viscous, force and neighbour-skin conditions, every step)", "SPHSetTimeStep", sph->dt_fixed, &sph->dt_fixed, &set));
+  PetscCall(PetscOptionsReal("-sph_dt", "Fixed time step [s] (default: from the CFL, viscous, force and neighbour-skin conditions, every step)", "None", sph->dt_fixed, &sph->dt_fixed, &set));
   PetscCheck(!set || sph->dt_fixed > 0, comm, PETSC_ERR_ARG_OUTOFRANGE, "-sph_dt %g must be > 0", (double)sph->dt_fixed);
   PetscOptionsHeadEnd();
 
   PetscOptionsHeadBegin(PetscOptionsObject, "Parallel and neighbour search");
-  PetscCall(PetscOptionsReal("-sph_skin", "Neighbour search margin as a fraction of the support radius [-]", "SPHSetSkin", sph->skin, &sph->skin, NULL));
+  PetscCall(PetscOptionsReal("-sph_skin", "Neighbour search margin as a fraction of the support radius [-]", "None", sph->skin, &sph->skin, NULL));
   PetscCheck(sph->skin > 0 && sph->skin <= 1, comm, PETSC_ERR_ARG_OUTOFRANGE, "-sph_skin %g is outside (0, 1]", (double)sph->skin);
-  PetscCall(PetscOptionsInt("-sph_sort_interval", "Steps between re-sorts of the particles in Morton order", "SPHSetSortInterval", sph->sort_interval, &sph->sort_interval, NULL));
+  PetscCall(PetscOptionsInt("-sph_sort_interval", "Steps between re-sorts of the particles in Morton order", "None", sph->sort_interval, &sph->sort_interval, NULL));
   PetscCheck(sph->sort_interval >= 1, comm, PETSC_ERR_ARG_OUTOFRANGE, "-sph_sort_interval %" PetscInt_FMT " must be >= 1", sph->sort_interval);
-  PetscCall(PetscOptionsReal("-sph_partition_rebalance_threshold", "Rebalance when max/mean particles per rank exceeds this [-]", "SPHSetRebalanceThreshold", sph->rebalance_threshold, &sph->rebalance_threshold, NULL));
+  PetscCall(PetscOptionsReal("-sph_partition_rebalance_threshold", "Rebalance when max/mean particles per rank exceeds this [-]", "None", sph->rebalance_threshold, &sph->rebalance_threshold, NULL));
   PetscCheck(sph->rebalance_threshold >= 1, comm, PETSC_ERR_ARG_OUTOFRANGE, "-sph_partition_rebalance_threshold %g must be >= 1", (double)sph->rebalance_threshold);
   PetscOptionsHeadEnd();
 
   PetscOptionsHeadBegin(PetscOptionsObject, "Output");
-  PetscCall(PetscOptionsString("-sph_output_dir", "Directory for output and checkpoints", "SPHSetOutputDirectory", sph->output_dir, sph->output_dir, sizeof(sph->output_dir), NULL));
-  PetscCall(PetscOptionsReal("-sph_output_interval", "Simulated time between output steps [s] (<= 0: none)", "SPHSetOutputInterval", sph->output_interval, &sph->output_interval, NULL));
-  PetscCall(PetscOptionsString("-sph_output_format", "Output formats, comma separated: vtk, hdf5", "SPHSetOutputFormat", formats, formats, sizeof(formats), NULL));
+  PetscCall(PetscOptionsString("-sph_output_dir", "Directory for output and checkpoints", "None", sph->output_dir, sph->output_dir, sizeof(sph->output_dir), NULL));
+  PetscCall(PetscOptionsReal("-sph_output_interval", "Simulated time between output steps [s] (<= 0: none)", "None", sph->output_interval, &sph->output_interval, NULL));
+  PetscCall(PetscOptionsString("-sph_output_format", "Output formats, comma separated: vtk, hdf5", "None", formats, formats, sizeof(formats), NULL));
   {
     char *tok, *save = NULL, buf[128];
     PetscCall(PetscStrcpy(buf, formats));
@@ -294,10 +294,10 @@ PetscErrorCode SPHSetFromOptions(SPH sph)
       if (ish5) sph->output_hdf5 = PETSC_TRUE;
     }
   }
-  PetscCall(PetscOptionsInt("-sph_checkpoint_interval", "Steps between checkpoints (0: none)", "SPHSetCheckpointInterval", sph->checkpoint_interval, &sph->checkpoint_interval, NULL));
+  PetscCall(PetscOptionsInt("-sph_checkpoint_interval", "Steps between checkpoints (0: none)", "None", sph->checkpoint_interval, &sph->checkpoint_interval, NULL));
   PetscCheck(sph->checkpoint_interval >= 0, comm, PETSC_ERR_ARG_OUTOFRANGE, "-sph_checkpoint_interval %" PetscInt_FMT " must be >= 0", sph->checkpoint_interval);
-  PetscCall(PetscOptionsString("-sph_restart", "Checkpoint file to continue from", "SPHSetRestart", sph->restart_file, sph->restart_file, sizeof(sph->restart_file), NULL));
-  PetscCall(PetscOptionsString("-sph_summary", "Write a JSON summary to this file at the end", "SPHSetSummary", sph->summary_file, sph->summary_file, sizeof(sph->summary_file), NULL));
+  PetscCall(PetscOptionsString("-sph_restart", "Checkpoint file to continue from", "None", sph->restart_file, sph->restart_file, sizeof(sph->restart_file), NULL));
+  PetscCall(PetscOptionsString("-sph_summary", "Write a JSON summary to this file at the end", "None", sph->summary_file, sph->summary_file, sizeof(sph->summary_file), NULL));
   PetscCall(PetscOptionsReal("-sph_failure_plastic_strain", "Equivalent plastic strain bounding the failure line of the summary [-]", "SPHComputeFailureLine", sph->failure_eps, &sph->failure_eps, NULL));
   PetscCheck(sph->failure_eps >= 0, comm, PETSC_ERR_ARG_OUTOFRANGE, "-sph_failure_plastic_strain %g must be >= 0", (double)sph->failure_eps);
   n = 3;
@@ -308,7 +308,7 @@ PetscErrorCode SPHSetFromOptions(SPH sph)
 
   PetscOptionsHeadBegin(PetscOptionsObject, "Bodies");
   n = SPH_MAX_BODIES;
-  PetscCall(PetscOptionsStringArray("-sph_bodies", "Names of the bodies; each body reads its options with prefix -<name>_ (required)", "SPHSetBodies", names, &n, &set));
+  PetscCall(PetscOptionsStringArray("-sph_bodies", "Names of the bodies; each body reads its options with prefix -<name>_ (required)", "None", names, &n, &set));
   PetscCheck(set && n > 0, comm, PETSC_ERR_ARG_WRONG, "missing required option -sph_bodies (comma-separated body names)");
   PetscOptionsHeadEnd();
   PetscOptionsEnd();

@@ -22,7 +22,7 @@
 #include <vector>
 
 #define SPH_MAX_BODIES 32
-#define SPH_HISTORY_RECORD 4
+#define SPH_HISTORY_RECORD 5
 #define SPH_FIELD_STATE "state"
 #define SPH_FIELD_MASS  "mass"
 #define SPH_FIELD_H     "h"
@@ -142,7 +142,7 @@ struct _p_SPH {
   PetscInt  nrebuild;          /* number of rebuilds so far */
   std::vector<PetscReal> X0;   /* owned positions at the last rebuild (dim each) */
   PetscInt  wall_violations;   /* largest number of fluid particles found outside a tank at once */
-  std::vector<PetscReal> history; /* SPH_HISTORY_RECORD values (t, kinetic, potential, front) at every output time */
+  std::vector<PetscReal> history; /* SPH_HISTORY_RECORD values (t, kinetic, potential, front, failure-line angle or NaN) at every output time */
   PetscReal  failure_eps;      /* plastic strain bounding the failure line of the summary */
   PetscBool  probe_set;        /* -sph_probe given */
   PetscReal  probe_point[3], probe_x0[3];

@@ -109,25 +109,46 @@ def test_hydrostatic():
         fail("hydrostatic pressure or residual velocity outside the bar")
 
 
-def collapse_run(name, dp, interval, tag, ranks=1):
+def collapse_run(name, dp, interval, tag, ranks=1, history=False):
     """Run a soil example at spacing dp with HDF5 output every interval; returns the output
-    directory, the summary and gsph-post collapse's diagnostics."""
+    directory, the summary and gsph-post collapse's diagnostics (with --history: also the
+    failure-line angles at every output step)."""
     d = fresh(tag)
     s = os.path.join(d, "summary.json")
     run(case(name) + ["-sph_dp", str(dp), "-sph_output_interval", str(interval), "-sph_output_format", "hdf5",
                       "-sph_output_dir", d, "-sph_summary", s, "-sph_monitor", "0"], ranks=ranks)
-    p = subprocess.run([A.post, "collapse", d, "--dp", str(dp), "--json", os.path.join(d, "collapse.json")], capture_output=True, text=True)
+    p = subprocess.run([A.post, "collapse", d, "--dp", str(dp), "--json", os.path.join(d, "collapse.json")] + (["--history"] if history else []), capture_output=True, text=True)
     print(p.stdout, p.stderr)
     if p.returncode:
         fail("gsph-post collapse %s failed" % d)
     return d, summary(s), json.load(open(os.path.join(d, "collapse.json")))
 
 
+def friction_angle(name, body):
+    """The friction angle of a body in an example's YAML (the block 'body:' and its 'friction_angle:')."""
+    cur = None
+    with open(os.path.join(A.examples, name)) as fp:
+        for line in fp:
+            if line and not line[0].isspace() and line.rstrip().endswith(":"):
+                cur = line.strip()[:-1]
+            elif cur == body and line.strip().startswith("friction_angle:"):
+                return float(line.split(":")[1].split("#")[0])
+    fail("test set-up: no friction_angle for %s in %s" % (body, name))
+
+
 def test_collapse2d():
     """REFERENCES.md 3 at CI resolution (dp = 4 mm): the core by the wall keeps the full height
     (+- 1 dp), run-out in [0.30, 0.45] m, KE < 1e-3 of the initial potential energy by t = 1 s, mass
-    exact, no particle through a wall. The failure-line angle is measured and printed."""
-    d, S, c = collapse_run("aluminium_bars2d.yaml", 0.004, 0.1, "collapse2d")
+    exact, no particle through a wall.
+
+    The failure line: its history is in the summary (the primary failure plane, then its
+    retrogression). The final line cannot rise at REFERENCES' 45 + phi/2 in this model: a static
+    cohesionless deposit has no free surface steeper than phi, so with the area kept (psi = 0) the
+    flat top ends at most H / (2 tan phi) short of the toe, and the boundary of the displaced soil
+    rises from the toe at most at atan(2 tan phi) = 35.8 deg for phi = 19.8 deg (doc/validation.md 3).
+    That bound is checked, on both measures of the line; the angles are printed."""
+    d, S, c = collapse_run("aluminium_bars2d.yaml", 0.004, 0.1, "collapse2d", history=True)
+    phi = friction_angle("aluminium_bars2d.yaml", "bars")
     with h5py.File(sorted(os.path.join(d, "h5", f) for f in os.listdir(os.path.join(d, "h5")))[0], "r") as h:
         soil = np.asarray(h["/particle_fields/kind"]).ravel() == 2
         pe0 = float(np.sum(np.asarray(h["/particle_fields/mass"]).ravel()[soil] * 9.81 * np.asarray(h["/particles/position"])[soil, 1]))
@@ -146,6 +167,21 @@ def test_collapse2d():
     if not abs(fl["angle_deg"] - c["failure_angle_plastic_deg"]) < 0.5:
         fail("the summary's failure line (library) disagrees with gsph-post collapse")
     h = S["history"]
+    ha = [(t, a) for t, a in zip(h["time"], h["failure_angle_deg"]) if a is not None]
+    print("failure-line history (plastic strain > %g): %s" % (fl["plastic_strain_threshold"], ", ".join("%.2f s %.1f deg" % ta for ta in ha)))
+    if not ha or abs(ha[-1][1] - fl["angle_deg"]) > 1e-6 or abs(ha[-1][0] - S["final_time"]) > 1e-9:
+        fail("the failure-line history does not end at the summary's final failure line")
+    ph = c["history"]
+    if len(ph["time"]) != len(h["time"]):
+        fail("gsph-post collapse --history has %d output steps, the summary's history %d" % (len(ph["time"]), len(h["time"])))
+    for t, a, b in zip(h["time"], h["failure_angle_deg"], ph["failure_angle_plastic_deg"]):
+        if (a is None) != (b is None) or (a is not None and abs(a - b) > 0.5):
+            fail("at t = %.3f s the summary's failure line (%s deg) disagrees with gsph-post collapse --history (%s deg)" % (t, a, b))
+    bound = np.degrees(np.arctan(2 * np.tan(np.radians(phi))))
+    print("primary failure plane (largest angle of the history) %.1f deg (Coulomb 45 + phi/2 = %.1f deg); final %.1f deg (plastic) / %.1f deg (displacement); static bound atan(2 tan phi) = %.1f deg"
+          % (max(a for _, a in ha), 45 + phi / 2, fl["angle_deg"], c["failure_angle_deg"], bound))
+    if not (fl["angle_deg"] <= bound and c["failure_angle_deg"] <= bound):
+        fail("the final failure line is steeper than a static cohesionless deposit allows")
     print("energy history: %d output times, PE %.3f -> %.3f J, KE max %.3f J" % (len(h["time"]), h["potential_energy"][0], h["potential_energy"][-1], max(h["kinetic_energy"])))
     if not (h["potential_energy"][-1] < h["potential_energy"][0] and max(h["kinetic_energy"]) > 0 and h["kinetic_energy"][-1] < 1e-3 * max(h["kinetic_energy"])):
         fail("the energy history does not show the collapse (PE released, KE rising and dying out)")
