@@ -118,15 +118,22 @@ static PetscErrorCode SPHComputeTimeStep(SPH sph, PetscReal *dt)
   PetscReal        loc[3] = {PETSC_MAX_REAL, PETSC_MAX_REAL, 0}, glob[3]; /* cfl dt, h_min, v_max */
 
   PetscFunctionBegin;
-  for (PetscInt i = 0; i < n; i++) {
-    const SPHBodyParams *b = &sph->bparams[B[i]];
-    if (b->kind == SPH_BODY_WALL) continue;
-    PetscReal v2 = 0;
-    for (PetscInt d = 0; d < dim; d++) v2 += X[i * bs + dim + d] * X[i * bs + dim + d];
-    const PetscReal v = PetscSqrtReal(v2);
-    loc[0]            = PetscMin(loc[0], H[i] / (b->c0 + v));
-    loc[1]            = PetscMin(loc[1], H[i]);
-    loc[2]            = PetscMax(loc[2], v);
+  {
+    PetscReal l0 = PETSC_MAX_REAL, l1 = PETSC_MAX_REAL, l2 = 0; /* min and max are exact in any order */
+#pragma omp parallel for schedule(static) reduction(min : l0, l1) reduction(max : l2)
+    for (PetscInt i = 0; i < n; i++) {
+      const SPHBodyParams *b = &sph->bparams[B[i]];
+      if (b->kind == SPH_BODY_WALL) continue;
+      PetscReal v2 = 0;
+      for (PetscInt d = 0; d < dim; d++) v2 += X[i * bs + dim + d] * X[i * bs + dim + d];
+      const PetscReal v = PetscSqrtReal(v2);
+      l0                = PetscMin(l0, H[i] / (b->c0 + v));
+      l1                = PetscMin(l1, H[i]);
+      l2                = PetscMax(l2, v);
+    }
+    loc[0] = l0;
+    loc[1] = l1;
+    loc[2] = l2;
   }
   loc[2] = -loc[2];
   PetscCall(MPIU_Allreduce(loc, glob, 3, MPIU_REAL, MPIU_MIN, PetscObjectComm((PetscObject)sph)));
@@ -167,32 +174,47 @@ static PetscErrorCode SPHCheckState(SPH sph)
   PetscCall(DMSwarmGetField(sph->sw, SPH_FIELD_STATE, NULL, NULL, (void **)&state));
   PetscCall(DMSwarmGetField(sph->sw, SPH_FIELD_ID, NULL, NULL, (void **)&id));
   PetscCall(DMSwarmGetField(sph->sw, SPH_FIELD_BODY, NULL, NULL, (void **)&body));
-  for (PetscInt p = 0; p < n; p++) {
-    const SPHBodyParams *b = &sph->bparams[body[p]];
-    const PetscReal     *u = state + p * bs;
-    PetscBool            ok = PETSC_TRUE;
-    PetscReal            v2 = 0;
-    for (PetscInt k = 0; k < bs; k++)
-      if (!std::isfinite(u[k])) ok = PETSC_FALSE;
-    for (PetscInt d = 0; d < dim; d++) v2 += u[dim + d] * u[dim + d];
-    if (b->kind != SPH_BODY_WALL && (v2 >= b->c0 * b->c0 || !(u[2 * dim] > 0))) ok = PETSC_FALSE;
-    if (!ok && id[p] < bad) {
-      bad  = id[p];
-      badv = PetscSqrtReal(v2);
-    }
-    if (b->kind == SPH_BODY_WALL) continue;
+  /* the smallest id of a bad particle and the number outside a tank (exact in any order); the
+     -info lines of the particles outside, rare, in a serial pass of their own */
+  const auto outside_tank = [&](PetscInt p, const SPHBody **which) {
+    const PetscReal *u = state + p * bs;
+    if (sph->bparams[body[p]].kind == SPH_BODY_WALL) return false;
     for (PetscInt w = 0; w < sph->nbodies; w++) {
       const SPHBody *wb = &sph->bodies[w];
       if (wb->kind != SPH_BODY_WALL || wb->shape != SPH_SHAPE_TANK) continue;
       for (PetscInt d = 0; d < dim; d++) {
         const PetscBool top = (PetscBool)(d == dim - 1 && wb->open_top);
         if (u[d] < wb->lower[d] || (!top && u[d] > wb->upper[d])) {
-          PetscCall(PetscInfo(sph, "step %" PetscInt_FMT ": fluid particle id %" PetscInt64_FMT " at (%g, %g, %g) is outside tank %s\n", sph->step, id[p], (double)u[0], (double)u[1], dim == 3 ? (double)u[2] : 0.0, wb->name));
-          outside++;
-          break;
+          *which = wb;
+          return true;
         }
       }
     }
+    return false;
+  };
+#pragma omp parallel for schedule(static) reduction(min : bad) reduction(+ : outside)
+  for (PetscInt p = 0; p < n; p++) {
+    const SPHBodyParams *b = &sph->bparams[body[p]];
+    const PetscReal     *u = state + p * bs;
+    PetscBool            ok = PETSC_TRUE;
+    PetscReal            v2 = 0;
+    const SPHBody       *wb = NULL;
+    for (PetscInt k = 0; k < bs; k++)
+      if (!std::isfinite(u[k])) ok = PETSC_FALSE;
+    for (PetscInt d = 0; d < dim; d++) v2 += u[dim + d] * u[dim + d];
+    if (b->kind != SPH_BODY_WALL && (v2 >= b->c0 * b->c0 || !(u[2 * dim] > 0))) ok = PETSC_FALSE;
+    if (!ok && id[p] < bad) bad = id[p];
+    if (outside_tank(p, &wb)) outside++;
+  }
+  for (PetscInt p = 0; p < n && (bad != INT64_MAX || outside); p++) {
+    const PetscReal *u  = state + p * bs;
+    const SPHBody   *wb = NULL;
+    if (id[p] == bad) {
+      PetscReal v2 = 0;
+      for (PetscInt d = 0; d < dim; d++) v2 += u[dim + d] * u[dim + d];
+      badv = PetscSqrtReal(v2);
+    }
+    if (outside && outside_tank(p, &wb)) PetscCall(PetscInfo(sph, "step %" PetscInt_FMT ": fluid particle id %" PetscInt64_FMT " at (%g, %g, %g) is outside tank %s\n", sph->step, id[p], (double)u[0], (double)u[1], dim == 3 ? (double)u[2] : 0.0, wb->name));
   }
   PetscCall(DMSwarmRestoreField(sph->sw, SPH_FIELD_BODY, NULL, NULL, (void **)&body));
   PetscCall(DMSwarmRestoreField(sph->sw, SPH_FIELD_ID, NULL, NULL, (void **)&id));
