@@ -101,6 +101,12 @@ PETSC_EXTERN PetscErrorCode SPHFailureLineDestroy(SPHFailureLine *);
    per step. data is owned by the solver. */
 PETSC_EXTERN PetscErrorCode SPHGetProbe(SPH, PetscInt64 *, PetscReal[3], PetscInt *, const PetscReal **);
 
+/* History recorded at every output time (SPHWriteOutput, -sph_output_interval): n records of
+   record values (t, kinetic energy, potential energy, surge front, failure-line angle in degrees
+   of SPHComputeFailureLine, NaN without soil or before the line forms). data is owned by the
+   solver, valid until the next output. */
+PETSC_EXTERN PetscErrorCode SPHGetHistory(SPH, PetscInt *, PetscInt *, const PetscReal **);
+
 /* A sampled oscillation y(t) (n samples, y[k * stride]) reduced to its period, mean and amplitude
    from its extrema (see src/sph/probe.cpp); e.g. a cantilever tip under gravity switched on. */
 typedef struct {
@@ -111,7 +117,8 @@ PETSC_EXTERN PetscErrorCode SPHAnalyzeOscillation(PetscInt, const PetscReal[], c
 
 /* Particle access: a pointer to the owned particles' values of one output field
    ("position", "velocity", "density", "pressure", "mass", "h", "id", "body",
-   "kind" (0 fluid, 1 wall), "rank").
+   "kind" (0 fluid, 1 wall, 2 solid), "rank", and for solids "stress" (6: xx yy zz xy yz xz),
+   "plastic_strain", "displacement"; 0 on other particles).
    The data are copied into a buffer owned by the solver, valid until the next call. */
 PETSC_EXTERN PetscErrorCode SPHGetParticleField(SPH, const char[], PetscInt *, PetscInt *, const PetscReal **);
 

@@ -627,6 +627,22 @@ PetscErrorCode SPHWriteOutput(SPH sph)
   PetscFunctionReturn(0);
 }
 
+/*@C
+  SPHGetHistory - the diagnostics recorded at every output time
+
+  Output: n (records), record (values per record, 5) and data (n * record values: t, kinetic and
+  potential energy, surge front, failure-line angle [deg] or NaN), owned by the solver.
+@*/
+PetscErrorCode SPHGetHistory(SPH sph, PetscInt *n, PetscInt *record, const PetscReal **data)
+{
+  PetscFunctionBegin;
+  PetscValidHeaderSpecific(sph, SPH_CLASSID, 1);
+  if (n) *n = (PetscInt)(sph->history.size() / SPH_HISTORY_RECORD);
+  if (record) *record = SPH_HISTORY_RECORD;
+  if (data) *data = sph->history.data();
+  PetscFunctionReturn(0);
+}
+
 PetscErrorCode SPHStep(SPH sph)
 {
   Vec      U;

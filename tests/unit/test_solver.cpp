@@ -25,6 +25,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <set>
 #include <string>
 #include <vector>
@@ -499,3 +500,47 @@ TEST(TopologyChange, RemoveAndAddBetweenSteps)
 }
 
 } // namespace
+
+/* The history at output times (SPHGetHistory): one record per output, ending at the final state:
+   its energies are SPHGetDiagnostics', its failure-line angle SPHComputeFailureLine's. A small
+   plane-strain collapse of the aluminium bars (REFERENCES.md 3) at dp = 1 cm to t = 0.2 s. */
+TEST(History, RecordsEveryOutputAndEndsAtTheFinalState)
+{
+  char dir[] = "/tmp/gsph_history_XXXXXX";
+  ASSERT_NE(mkdtemp(dir), nullptr);
+  OptionsScope opts(std::string("-sph_dim 2 -sph_domain_lower -0.04,-0.04 -sph_domain_upper 0.54,0.2 -sph_gravity 0,-9.81 "
+                                "-sph_dp 0.01 -sph_h_factor 1.2 -sph_av_alpha 0.1 -sph_av_beta 0.1 -sph_delta 0 -sph_end_time 0.2 "
+                                "-sph_output_interval 0.05 -sph_output_format hdf5 -sph_output_dir ") + dir +
+                    " -sph_bodies bars,box -bars_type solid -bars_material druckerprager -bars_lower 0,0 -bars_upper 0.2,0.1 "
+                    "-bars_density 2650 -bars_bulk_modulus 0.7e6 -bars_poisson_ratio 0.3 -bars_cohesion 0 -bars_friction_angle 19.8 "
+                    "-box_type wall -box_shape tank -box_lower 0,0 -box_upper 0.5,0.15 -box_density 2650 -box_wall_slip noslip");
+  ASSERT_TRUE(opts.ok());
+  SPH              sph = NULL;
+  PetscInt         n = -1, rec = -1;
+  const PetscReal *h = NULL;
+  SPHDiagnostics   dg;
+  SPHFailureLine   fl = {0, 0, 0, 0, NULL, 0};
+  PCHK(BuildSolver(&sph));
+  PCHK(SPHSolve(sph));
+  PCHK(SPHGetHistory(sph, &n, &rec, &h));
+  ASSERT_EQ(rec, 5);
+  ASSERT_EQ(n, 5); /* t = 0, 0.05, 0.1, 0.15, 0.2 */
+  for (PetscInt k = 0; k < n; k++) { /* written after the first step that reaches each output time */
+    EXPECT_GE(h[k * rec], 0.05 * k * (1 - 1e-12));
+    EXPECT_LT(h[k * rec], 0.05 * k + 1e-3);
+  }
+  EXPECT_EQ(h[(n - 1) * rec], 0.2);
+  EXPECT_TRUE(std::isnan(h[4])); /* no failure line at rest */
+  PCHK(SPHGetDiagnostics(sph, &dg));
+  PCHK(SPHComputeFailureLine(sph, 0.01, sph->failure_eps, &fl));
+  const PetscReal *last = h + (n - 1) * rec;
+  EXPECT_EQ(last[1], dg.kinetic);
+  EXPECT_EQ(last[2], dg.potential);
+  EXPECT_LT(last[2], h[2]); /* the block has slumped */
+  ASSERT_TRUE(std::isfinite(fl.angle_deg));
+  EXPECT_EQ(last[4], fl.angle_deg);
+  PCHK(SPHFailureLineDestroy(&fl));
+  PCHK(SPHDestroy(&sph));
+  std::string rm = std::string("rm -rf ") + dir;
+  EXPECT_EQ(std::system(rm.c_str()), 0);
+}
