@@ -178,15 +178,22 @@ PetscErrorCode SPHHaloUpdateState_Private(SPH sph, const PetscReal *u)
   PetscFunctionReturn(0);
 }
 
-PetscErrorCode SPHHaloUpdateDerived_Private(SPH sph)
+/* A per-particle array v of (nown + nghost) records of `per` values (MPI type unit): the owned
+   records to the ghost slots after them. */
+static PetscErrorCode HaloUpdateRecords(SPH sph, MPI_Datatype unit, PetscReal *v, size_t per)
 {
-  const size_t nb = (size_t)sph->nown * SPH_DERIVED;
-
   PetscFunctionBegin;
   PetscCall(PetscLogEventBegin(SPH_Halo, 0, 0, 0, 0));
-  PetscCall(PetscSFBcastBegin(sph->halo, sph->unit_derived, sph->D.data(), sph->D.data() + nb, MPI_REPLACE));
-  PetscCall(PetscSFBcastEnd(sph->halo, sph->unit_derived, sph->D.data(), sph->D.data() + nb, MPI_REPLACE));
+  PetscCall(PetscSFBcastBegin(sph->halo, unit, v, v + (size_t)sph->nown * per, MPI_REPLACE));
+  PetscCall(PetscSFBcastEnd(sph->halo, unit, v, v + (size_t)sph->nown * per, MPI_REPLACE));
   PetscCall(PetscLogEventEnd(SPH_Halo, 0, 0, 0, 0));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SPHHaloUpdateDerived_Private(SPH sph)
+{
+  PetscFunctionBegin;
+  PetscCall(HaloUpdateRecords(sph, sph->unit_derived, sph->D.data(), SPH_DERIVED));
   PetscFunctionReturn(0);
 }
 
@@ -194,12 +201,7 @@ PetscErrorCode SPHHaloUpdateDerived_Private(SPH sph)
    to the ghost slots. */
 PetscErrorCode SPHHaloUpdateGradient_Private(SPH sph)
 {
-  const size_t nb = (size_t)sph->nown * 9;
-
   PetscFunctionBegin;
-  PetscCall(PetscLogEventBegin(SPH_Halo, 0, 0, 0, 0));
-  PetscCall(PetscSFBcastBegin(sph->halo, sph->unit_grad, sph->Ug.data(), sph->Ug.data() + nb, MPI_REPLACE));
-  PetscCall(PetscSFBcastEnd(sph->halo, sph->unit_grad, sph->Ug.data(), sph->Ug.data() + nb, MPI_REPLACE));
-  PetscCall(PetscLogEventEnd(SPH_Halo, 0, 0, 0, 0));
+  PetscCall(HaloUpdateRecords(sph, sph->unit_grad, sph->Ug.data(), 9));
   PetscFunctionReturn(0);
 }

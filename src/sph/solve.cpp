@@ -343,10 +343,10 @@ PetscErrorCode SPHGetParticleField(SPH sph, const char name[], PetscInt *n, Pets
     for (PetscInt p = 0; p < np; p++) buf[p] = rank;
   }
   {
-    static const char *known[] = {"position", "velocity", "density", "mass", "h", "pressure", "id", "body", "kind", "rank", "stress", "plastic_strain", "displacement"};
-    PetscBool          ok      = PETSC_FALSE;
-    for (const char *k : known) {
-      PetscCall(PetscStrcmp(name, k, &match));
+    PetscBool ok; /* the output fields, and the positions */
+    PetscCall(PetscStrcmp(name, "position", &ok));
+    for (int f = 0; f < SPH_OUTPUT_NFIELDS; f++) {
+      PetscCall(PetscStrcmp(name, SPHOutputFields_Private[f], &match));
       ok = (PetscBool)(ok || match);
     }
     PetscCheck(ok, PETSC_COMM_SELF, PETSC_ERR_ARG_UNKNOWN_TYPE, "SPHGetParticleField: unknown field %s", name);
