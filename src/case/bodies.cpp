@@ -188,6 +188,19 @@ PetscErrorCode SPHCreateBodies_Private(SPH sph)
           PetscReal      *sig = u + SPH_SOFF(dim);
           for (PetscInt a = 0; a < 3; a++) sig[a] = K0 * sv;
           if (gnorm > 0 && PetscAbsReal(ghat[dim - 1]) > 0.999) sig[dim - 1] = sv; /* vertical = last axis */
+          else if (!local && ghat[dim - 1] < 0) {
+            /* gravity tilted off the last axis on a plain block (an infinite slope drawn level, periodic
+               along it): the exact equilibrium of a layer whose surface is the block's top, with
+               z = the depth below it, sigma_(d,last) = rho0 g_d z and sigma_hh = K0 sigma_last,last */
+            const PetscReal z = bd->upper[dim - 1] - x[dim - 1], svv = bd->p.rho0 * sph->gravity[dim - 1] * z;
+            for (PetscInt a = 0; a < 3; a++) sig[a] = K0 * svv;
+            sig[dim - 1] = svv;
+            if (dim == 2) sig[3] = bd->p.rho0 * sph->gravity[0] * z;                      /* xy */
+            else {
+              sig[5] = bd->p.rho0 * sph->gravity[0] * z; /* xz */
+              sig[4] = bd->p.rho0 * sph->gravity[1] * z; /* yz */
+            }
+          }
         }
         if (bd->kind == SPH_BODY_SOLID) SPHMaterialInitialState_Private(&bd->p, u + SPH_SOFF(dim), u + SPH_HOFF(dim));
         for (PetscInt d = 0; d < dim; d++) {

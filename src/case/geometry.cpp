@@ -353,6 +353,19 @@ PetscErrorCode SPHBodyLattice_Private(SPH sph, SPHBody *b)
       b->origin[d] = o;
       b->nlat[d]   = (PetscInt)n;
     }
+    if (sph->periodic[d]) {
+      /* a body across the whole period continues through the periodic side: the period must be a
+         whole number of spacings (and a box exactly that many), or particles overlap or gap there */
+      const PetscReal L = sph->domain_hi[d] - sph->domain_lo[d], tol = 1e-9 * L;
+      PetscReal       blo[3], bhi[3];
+      SPHBodyRegionBounds_Private(sph, b, blo, bhi);
+      const PetscBool box = (PetscBool)(b->shape == SPH_SHAPE_BLOCK || b->shape == SPH_SHAPE_TANK);
+      if (blo[d] <= sph->domain_lo[d] + tol && bhi[d] >= sph->domain_hi[d] - tol) {
+        const PetscReal r = L / b->dp;
+        PetscCheck(PetscAbsReal(r - PetscFloorReal(r + 0.5)) < 1e-6 && (!box || PetscAbsReal(b->nlat[d] * b->dp - L) < 1e-6 * b->dp), PetscObjectComm((PetscObject)sph), PETSC_ERR_ARG_OUTOFRANGE,
+                   "body %s spans the periodic direction %c: the period %g m must hold a whole number of its spacings -%sdp %g (%g do)%s", b->name, "xyz"[d], (double)L, b->prefix, (double)b->dp, (double)r, box ? " and its box the whole period, walls included" : "");
+      }
+    }
   }
   PetscCheck((PetscReal)b->nlat[0] * b->nlat[1] * b->nlat[2] < 4e18, PetscObjectComm((PetscObject)sph), PETSC_ERR_ARG_OUTOFRANGE, "body %s: the lattice of spacing %g has too many points", b->name, (double)b->dp);
   PetscFunctionReturn(0);

@@ -32,7 +32,7 @@ PetscErrorCode SPHGetDiagnostics(SPH sph, SPHDiagnostics *dg)
     cnt[1]++;
     for (PetscInt d = 0; d < dim; d++) {
       v2 += u[dim + d] * u[dim + d];
-      pe -= sph->gravity[d] * (u[d] - sph->domain_lo[d]);
+      if (!sph->periodic[d]) pe -= sph->gravity[d] * (u[d] - sph->domain_lo[d]); /* no potential along a period */
       sum[3 + d] += mass[p] * u[dim + d];
       mx[d] = PetscMax(mx[d], u[d]);
     }

@@ -79,8 +79,16 @@ PetscErrorCode SPHProbeRecord_Private(SPH sph)
   PetscFunctionBegin;
   if (!sph->probe_set) PetscFunctionReturn(0);
   PetscCall(SPHProbeLocate(sph, x));
+  const size_t last = sph->probe_history.size(); /* the previous sample's displacement at last - 3 */
   sph->probe_history.push_back(sph->time);
-  for (PetscInt d = 0; d < 3; d++) sph->probe_history.push_back(x[d] - sph->probe_x0[d]);
+  for (PetscInt d = 0; d < 3; d++) {
+    PetscReal u = x[d] - sph->probe_x0[d];
+    if (d < sph->dim && sph->periodic[d] && last) { /* a crossing of a periodic side: the displacement goes on */
+      const PetscReal L = sph->domain_hi[d] - sph->domain_lo[d];
+      u += PetscFloorReal((sph->probe_history[last - 3 + d] - u) / L + 0.5) * L;
+    }
+    sph->probe_history.push_back(u);
+  }
   PetscFunctionReturn(0);
 }
 

@@ -4,6 +4,10 @@
    valid for a whole step). Built once per step after migration; each RK stage refreshes the ghosts'
    state with one PetscSFBcast. The ghost order is by source rank, then by the source's (Morton)
    order, so it is deterministic: a rerun gives the same sums bit for bit.
+   Along a periodic direction the cell neighbourhood wraps (the period is a whole number of cells):
+   a particle in the first or last cell layer is also sent, shifted by the period, to the owners of
+   the cells across the side, its own rank included (a periodic image); the ghost slot keeps the
+   shift and every state update moves the image's position by it.
 */
 #include "../sph/sphimpl.h"
 #include <algorithm>
@@ -16,8 +20,12 @@ struct FromInfo {
 };
 } // namespace
 
-/* Ranks other than `self` that own a cell in the 3^d neighbourhood of cell c. */
-static PetscInt NeighbourOwners(SPH sph, const PetscInt c[3], PetscMPIInt self, PetscMPIInt *out)
+#define SPH_NO_SHIFT 13 /* the shift code of (0, 0, 0) */
+
+/* The (rank, shift) pairs that need a copy of a particle in cell c: the owners of the cells of its
+   3^d neighbourhood, each with the shift (code sum_d (s_d + 1) 3^d) that takes the particle next
+   to that cell across a periodic side; `self` unshifted is left out. */
+static PetscInt NeighbourOwners(SPH sph, const PetscInt c[3], PetscMPIInt self, PetscMPIInt *out, PetscInt *code)
 {
   const SPHPartition *P   = &sph->part;
   const PetscInt      dim = sph->dim;
@@ -27,14 +35,27 @@ static PetscInt NeighbourOwners(SPH sph, const PetscInt c[3], PetscMPIInt self, 
   for (PetscInt dz = -kz; dz <= kz; dz++)
     for (PetscInt dy = -1; dy <= 1; dy++)
       for (PetscInt dx = -1; dx <= 1; dx++) {
-        PetscInt cc[3] = {c[0] + dx, c[1] + dy, c[2] + dz};
-        if (cc[0] < 0 || cc[0] >= P->nc[0] || cc[1] < 0 || cc[1] >= P->nc[1] || cc[2] < 0 || cc[2] >= P->nc[2]) continue;
-        PetscMPIInt r = SPHKeyOwner_Private(P, SPHCellKey(dim, cc));
-        if (r == self) continue;
+        PetscInt  cc[3] = {c[0] + dx, c[1] + dy, c[2] + dz}, s[3] = {0, 0, 0};
+        PetscBool out_of_grid = PETSC_FALSE;
+        for (PetscInt d = 0; d < 3; d++) {
+          if (cc[d] >= 0 && cc[d] < P->nc[d]) continue;
+          if (d < dim && sph->periodic[d]) { /* across the side: the image is shifted the other way */
+            s[d] = cc[d] < 0 ? 1 : -1;
+            cc[d] += s[d] * P->nc[d];
+          } else out_of_grid = PETSC_TRUE;
+        }
+        if (out_of_grid) continue;
+        const PetscInt    k = (s[0] + 1) + 3 * (s[1] + 1) + 9 * (s[2] + 1);
+        const PetscMPIInt r = SPHKeyOwner_Private(P, SPHCellKey(dim, cc));
+        if (r == self && k == SPH_NO_SHIFT) continue;
         PetscBool seen = PETSC_FALSE;
         for (PetscInt i = 0; i < n; i++)
-          if (out[i] == r) seen = PETSC_TRUE;
-        if (!seen) out[n++] = r;
+          if (out[i] == r && code[i] == k) seen = PETSC_TRUE;
+        if (!seen) {
+          out[n]  = r;
+          code[n] = k;
+          n++;
+        }
       }
   return n;
 }
@@ -57,26 +78,29 @@ PetscErrorCode SPHHaloBuild_Private(SPH sph)
   PetscCall(DMSwarmGetField(sph->sw, SPH_FIELD_STATE, NULL, NULL, (void **)&state));
 
   /* 1. Destinations of each owned particle, as a send list grouped by rank. */
+  const PetscBool          periodic = (PetscBool)(sph->periodic[0] || sph->periodic[1] || sph->periodic[2]);
   std::vector<PetscInt>    sendcount(size, 0);
   std::vector<PetscMPIInt> pdest;   /* flattened destinations */
+  std::vector<PetscInt>    pcode;   /* ... and their shifts (periodic only) */
   std::vector<PetscInt>    pdoff(n + 1, 0);
-  if (size > 1) {
+  if (size > 1 || periodic) {
     const SPHPartition *P = &sph->part;
-    PetscInt   lastc[3] = {-1, -1, -1}, nlast = 0;
+    PetscInt   lastc[3] = {-1, -1, -1}, nlast = 0, lastcode[27];
     PetscMPIInt last[27];
     pdest.reserve(n / 4 + 16);
     for (PetscInt p = 0; p < n; p++) {
       PetscInt c[3] = {0, 0, 0};
       for (PetscInt d = 0; d < dim; d++) {
-        PetscInt cd = (PetscInt)PetscFloorReal((state[p * bs + d] - P->lo[d]) / P->cs);
+        PetscInt cd = (PetscInt)PetscFloorReal((state[p * bs + d] - P->lo[d]) / P->csd[d]);
         c[d]        = cd < 0 ? 0 : (cd >= P->nc[d] ? P->nc[d] - 1 : cd);
       }
       if (c[0] != lastc[0] || c[1] != lastc[1] || c[2] != lastc[2]) {
-        nlast = NeighbourOwners(sph, c, rank, last);
+        nlast = NeighbourOwners(sph, c, rank, last, lastcode);
         for (PetscInt d = 0; d < 3; d++) lastc[d] = c[d];
       }
       for (PetscInt i = 0; i < nlast; i++) {
         pdest.push_back(last[i]);
+        if (periodic) pcode.push_back(lastcode[i]);
         sendcount[last[i]]++;
       }
       pdoff[p + 1] = (PetscInt)pdest.size();
@@ -84,18 +108,21 @@ PetscErrorCode SPHHaloBuild_Private(SPH sph)
   }
   std::vector<PetscInt> sendoff(size + 1, 0);
   for (PetscMPIInt r = 0; r < size; r++) sendoff[r + 1] = sendoff[r] + sendcount[r];
-  std::vector<PetscInt> sendlist(sendoff[size]);
+  std::vector<PetscInt> sendlist(sendoff[size]), sendcode(periodic ? sendoff[size] : 0);
   {
     std::vector<PetscInt> fill(sendoff.begin(), sendoff.end() - 1);
     for (PetscInt p = 0; p < n; p++)
-      for (PetscInt k = pdoff[p]; k < pdoff[p + 1]; k++) sendlist[fill[pdest[k]]++] = p;
+      for (PetscInt k = pdoff[p]; k < pdoff[p + 1]; k++) {
+        if (periodic) sendcode[fill[pdest[k]]] = pcode[k];
+        sendlist[fill[pdest[k]]++] = p;
+      }
   }
 
   /* 2. Tell each destination how many ghosts it gets and where they sit in our send list.
         (An all-to-all of two integers per rank pair: deterministic, and measured more robust here
         than PetscCommBuildTwoSided, which hung on oversubscribed Open MPI runs.) */
   std::vector<FromInfo> from;
-  if (size > 1) {
+  if (size > 1 || periodic) {
     std::vector<PetscInt> rcount(size), roff(size);
     PetscCallMPI(MPI_Alltoall(sendcount.data(), 1, MPIU_INT, rcount.data(), 1, MPIU_INT, comm));
     PetscCallMPI(MPI_Alltoall(sendoff.data(), 1, MPIU_INT, roff.data(), 1, MPIU_INT, comm));
@@ -112,7 +139,7 @@ PetscErrorCode SPHHaloBuild_Private(SPH sph)
     for (auto &f : from)
       for (PetscInt j = 0; j < f.count; j++) remote[k++] = {f.rank, f.offset + j};
   }
-  std::vector<PetscInt> rootidx(nghost);
+  std::vector<PetscInt> rootidx(nghost), ghostcode(periodic ? nghost : 0);
   {
     PetscSF sf1;
     PetscCall(PetscSFCreate(comm, &sf1));
@@ -120,8 +147,15 @@ PetscErrorCode SPHHaloBuild_Private(SPH sph)
     PetscCall(PetscSFSetUp(sf1));
     PetscCall(PetscSFBcastBegin(sf1, MPIU_INT, sendlist.data(), rootidx.data(), MPI_REPLACE));
     PetscCall(PetscSFBcastEnd(sf1, MPIU_INT, sendlist.data(), rootidx.data(), MPI_REPLACE));
+    if (periodic) {
+      PetscCall(PetscSFBcastBegin(sf1, MPIU_INT, sendcode.data(), ghostcode.data(), MPI_REPLACE));
+      PetscCall(PetscSFBcastEnd(sf1, MPIU_INT, sendcode.data(), ghostcode.data(), MPI_REPLACE));
+    }
     PetscCall(PetscSFDestroy(&sf1));
   }
+  sph->ghost_shift.clear();
+  for (PetscInt k = 0; k < (PetscInt)ghostcode.size(); k++)
+    if (ghostcode[k] != SPH_NO_SHIFT) sph->ghost_shift.emplace_back(k, ghostcode[k]);
   for (PetscInt k = 0; k < nghost; k++) remote[k].index = rootidx[k];
 
   /* 4. The halo: roots = owned particles, leaves = ghost slots. */
@@ -174,6 +208,12 @@ PetscErrorCode SPHHaloUpdateState_Private(SPH sph, const PetscReal *u)
   }
   PetscCall(PetscSFBcastBegin(sph->halo, sph->unit_state, u, sph->X.data() + nb, MPI_REPLACE));
   PetscCall(PetscSFBcastEnd(sph->halo, sph->unit_state, u, sph->X.data() + nb, MPI_REPLACE));
+  if (!sph->ghost_shift.empty()) { /* periodic images: their owners' positions moved by the period */
+    PetscReal *G = sph->X.data() + nb, L[3];
+    for (PetscInt d = 0; d < 3; d++) L[d] = sph->domain_hi[d] - sph->domain_lo[d];
+    for (const auto &g : sph->ghost_shift)
+      for (PetscInt d = 0, k = g.second; d < sph->dim; d++, k /= 3) G[(size_t)g.first * sph->bs + d] += (k % 3 - 1) * L[d];
+  }
   PetscCall(PetscLogEventEnd(SPH_Halo, 0, 0, 0, 0));
   PetscFunctionReturn(0);
 }

@@ -13,7 +13,7 @@ PetscErrorCode SPHNeighboursBuild_Private(SPH sph)
 {
   const PetscInt      dim = sph->dim, bs = sph->bs, n = sph->nown, nt = sph->nown + sph->nghost;
   const SPHPartition *P   = &sph->part;
-  const PetscReal     ics = 1.0 / P->cs, kappa = sph->kernel.kappa, skin = sph->skin * kappa * sph->hmax;
+  const PetscReal     ics[3] = {1.0 / P->csd[0], 1.0 / P->csd[1], 1.0 / P->csd[2]}, kappa = sph->kernel.kappa, skin = sph->skin * kappa * sph->hmax;
   const PetscReal    *X = sph->X.data(), *H = sph->H.data();
   const PetscInt     *B = sph->B.data();
   PetscInt            cmin[3] = {0, 0, 0}, cmax[3] = {0, 0, 0}, ext[3] = {1, 1, 1};
@@ -29,7 +29,7 @@ PetscErrorCode SPHNeighboursBuild_Private(SPH sph)
   }
   for (PetscInt p = 0; p < nt; p++)
     for (PetscInt d = 0; d < dim; d++) {
-      PetscInt c = (PetscInt)PetscFloorReal((X[p * bs + d] - P->lo[d]) * ics);
+      PetscInt c = (PetscInt)PetscFloorReal((X[p * bs + d] - P->lo[d]) * ics[d]);
       c          = c < 0 ? 0 : (c >= P->nc[d] ? P->nc[d] - 1 : c);
       cell[p * 3 + d] = c;
       cmin[d]         = PetscMin(cmin[d], c);

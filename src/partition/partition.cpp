@@ -15,14 +15,14 @@ PetscErrorCode SPHComputeKeys_Private(SPH sph, const PetscReal *x, PetscInt stri
 {
   const SPHPartition *P   = &sph->part;
   const PetscInt      dim = sph->dim;
-  const PetscReal     ics = 1.0 / P->cs;
+  const PetscReal     ics[3] = {1.0 / P->csd[0], 1.0 / P->csd[1], 1.0 / P->csd[2]};
 
   PetscFunctionBegin;
 #pragma omp parallel for schedule(static)
   for (PetscInt p = 0; p < n; p++) {
     PetscInt c[3] = {0, 0, 0};
     for (PetscInt d = 0; d < dim; d++) {
-      PetscInt cd = (PetscInt)PetscFloorReal((x[p * stride + d] - P->lo[d]) * ics);
+      PetscInt cd = (PetscInt)PetscFloorReal((x[p * stride + d] - P->lo[d]) * ics[d]);
       c[d]        = cd < 0 ? 0 : (cd >= P->nc[d] ? P->nc[d] - 1 : cd);
     }
     keys[p] = SPHCellKey(dim, c);
@@ -59,12 +59,19 @@ PetscErrorCode SPHPartitionSetUp_Private(SPH sph)
   }
   P->cs = sph->kernel.kappa * sph->hmax * (1.0 + sph->skin);
   for (PetscInt d = 0; d < 3; d++) {
-    P->lo[d] = sph->domain_lo[d];
-    P->nc[d] = 1;
+    P->lo[d]  = sph->domain_lo[d];
+    P->nc[d]  = 1;
+    P->csd[d] = P->cs;
   }
   for (PetscInt d = 0; d < sph->dim; d++) {
-    P->nc[d] = PetscMax(1, (PetscInt)PetscCeilReal((sph->domain_hi[d] - sph->domain_lo[d]) / P->cs));
-    nmax     = PetscMax(nmax, P->nc[d]);
+    const PetscReal L = sph->domain_hi[d] - sph->domain_lo[d];
+    if (sph->periodic[d]) {
+      /* a whole number of cells per period, so that the first and last cells are neighbours */
+      P->nc[d] = (PetscInt)PetscFloorReal(L / P->cs);
+      PetscCheck(P->nc[d] >= 3, comm, PETSC_ERR_ARG_OUTOFRANGE, "-sph_periodic %c: the period %g m (the domain's length) is shorter than 3 cells of the kernel support and skin (%g m each); lengthen the domain or refine the spacing", "xyz"[d], (double)L, (double)P->cs);
+      P->csd[d] = L / P->nc[d];
+    } else P->nc[d] = PetscMax(1, (PetscInt)PetscCeilReal(L / P->cs));
+    nmax = PetscMax(nmax, P->nc[d]);
   }
   P->bits = 0;
   while (((PetscInt)1 << P->bits) < nmax) P->bits++;
@@ -167,6 +174,21 @@ static PetscErrorCode SPHPermuteFields(SPH sph, const std::vector<PetscInt> &per
   PetscFunctionReturn(0);
 }
 
+/* A position x (dim values) brought into the domain's period along every periodic direction. */
+void SPHPeriodicWrap_Private(SPH sph, PetscReal x[])
+{
+  for (PetscInt d = 0; d < sph->dim; d++)
+    if (sph->periodic[d]) {
+      const PetscReal lo = sph->domain_lo[d], L = sph->domain_hi[d] - lo;
+      if (x[d] < lo || x[d] >= sph->domain_hi[d]) {
+        x[d] -= PetscFloorReal((x[d] - lo) / L) * L;
+        if (x[d] >= sph->domain_hi[d]) x[d] = lo; /* round-off of a point just below lo */
+      }
+    }
+}
+
+/* Particles that crossed a periodic side re-enter at the other (their displacement, a state of its
+   own, is unchanged); the others that left the domain are removed. */
 PetscErrorCode SPHRemoveOutside_Private(SPH sph)
 {
   PetscInt   n, keep = 0, nremoved, nrem_g;
@@ -179,6 +201,7 @@ PetscErrorCode SPHRemoveOutside_Private(SPH sph)
   PetscCall(DMSwarmGetField(sph->sw, SPH_FIELD_STATE, NULL, NULL, (void **)&state));
   for (PetscInt p = 0; p < n; p++) {
     PetscBool in = PETSC_TRUE;
+    SPHPeriodicWrap_Private(sph, &state[p * bs]);
     for (PetscInt d = 0; d < dim; d++) {
       const PetscReal x = state[p * bs + d];
       if (!(x >= sph->domain_lo[d] && x <= sph->domain_hi[d])) in = PETSC_FALSE;

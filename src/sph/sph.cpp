@@ -65,6 +65,7 @@ PetscErrorCode SPHCreate(MPI_Comm comm, SPH *out)
   new (&sph->fieldbuf) std::vector<PetscReal>();
   new (&sph->history) std::vector<PetscReal>();
   new (&sph->X0) std::vector<PetscReal>();
+  new (&sph->ghost_shift) std::vector<std::pair<PetscInt, PetscInt>>();
   new (&sph->probe_history) std::vector<PetscReal>();
   new (&sph->Ug) std::vector<PetscReal>();
   new (&sph->fos_trial_F) std::vector<PetscReal>();
@@ -146,7 +147,7 @@ static PetscErrorCode SPHBodySetFromOptions(SPH sph, SPHBody *b, PetscReal dp_de
     PetscCall(PetscOptionsBool("-hydrostatic", "Start from the hydrostatic density below the block top", "None", b->hydrostatic, &b->hydrostatic, NULL));
   } else if (kind == SPH_BODY_SOLID) {
     b->hydrostatic = PETSC_TRUE;
-    PetscCall(PetscOptionsBool("-geostatic", "Start from the geostatic stress (sigma_v = -rho0 g depth, sigma_h = K0 sigma_v, see -k0)", "None", b->hydrostatic, &b->hydrostatic, NULL));
+    PetscCall(PetscOptionsBool("-geostatic", "Start from the geostatic stress (sigma_v = -rho0 g depth, sigma_h = K0 sigma_v, see -k0; a plain block under gravity tilted off the last axis: the equilibrium of a layer below its top, with the shear sigma_(i,last) = rho0 g_i depth)", "None", b->hydrostatic, &b->hydrostatic, NULL));
     PetscBool fixed = PETSC_FALSE;
     PetscCall(PetscOptionsBool("-fixed", "Hold the particles in place (v = 0) while their stress follows the neighbours' motion: a clamp of the same material (e.g. a cantilever's built-in end)", "None", fixed, &fixed, NULL));
     b->p.fixed = fixed;
@@ -241,6 +242,22 @@ PetscErrorCode SPHSetFromOptions(SPH sph)
   PetscCheck(set, comm, PETSC_ERR_ARG_WRONG, "missing required option -sph_domain_upper (m, %" PetscInt_FMT " values)", sph->dim);
   PetscCheck(n == sph->dim, comm, PETSC_ERR_ARG_SIZ, "-sph_domain_upper has %" PetscInt_FMT " values, -sph_dim is %" PetscInt_FMT, n, sph->dim);
   for (PetscInt d = 0; d < sph->dim; d++) PetscCheck(sph->domain_hi[d] > sph->domain_lo[d], comm, PETSC_ERR_ARG_OUTOFRANGE, "-sph_domain_upper[%" PetscInt_FMT "] %g is not above -sph_domain_lower %g", d, (double)sph->domain_hi[d], (double)sph->domain_lo[d]);
+  {
+    char per[64] = "";
+    PetscCall(PetscOptionsString("-sph_periodic", "Periodic directions, comma separated (x, y, z): the domain's length along each is the period; particles leaving one side re-enter at the other", "None", per, per, sizeof(per), &set));
+    for (PetscInt d = 0; d < 3; d++) sph->periodic[d] = PETSC_FALSE;
+    if (set) {
+      const char *c = per;
+      while (*c) {
+        const char a = *c;
+        PetscCheck((a == 'x' || a == 'y' || (a == 'z' && sph->dim == 3)) && (c[1] == ',' || !c[1]), comm, PETSC_ERR_ARG_OUTOFRANGE, "-sph_periodic %s: give directions among %s, comma separated", per, sph->dim == 3 ? "x, y, z" : "x, y");
+        PetscCheck(!sph->periodic[a - 'x'], comm, PETSC_ERR_ARG_WRONG, "-sph_periodic %s: direction %c given twice", per, a);
+        sph->periodic[a - 'x'] = PETSC_TRUE;
+        c += c[1] ? 2 : 1;
+      }
+      PetscCheck(sph->periodic[0] || sph->periodic[1] || sph->periodic[2], comm, PETSC_ERR_ARG_WRONG, "-sph_periodic needs a direction (x, y%s)", sph->dim == 3 ? ", z" : "");
+    }
+  }
   n = sph->dim;
   PetscCall(PetscOptionsRealArray("-sph_gravity", "Gravity vector [m/s^2]", "None", sph->gravity, &n, NULL));
   PetscCall(PetscOptionsEList("-sph_kernel_type", "Smoothing kernel", "None", ktypes, ntypes, sph->kernel_type, &n, &flg));
@@ -499,6 +516,12 @@ PetscErrorCode SPHView(SPH sph, PetscViewer viewer)
   if (sph->setupcalled) {
     PetscCall(SPHGetNumberOfParticles(sph, &nl, &ng));
     PetscCall(PetscViewerASCIIPrintf(viewer, "particles: %" PetscInt_FMT ", cell grid %" PetscInt_FMT " x %" PetscInt_FMT " x %" PetscInt_FMT " of %g m\n", ng, sph->part.nc[0], sph->part.nc[1], sph->part.nc[2], (double)sph->part.cs));
+    if (sph->periodic[0] || sph->periodic[1] || sph->periodic[2]) {
+      PetscCall(PetscViewerASCIIPrintf(viewer, "periodic:"));
+      for (PetscInt d = 0; d < sph->dim; d++)
+        if (sph->periodic[d]) PetscCall(PetscViewerASCIIPrintf(viewer, " %c (period %g m, cells of %g m)", "xyz"[d], (double)(sph->domain_hi[d] - sph->domain_lo[d]), (double)sph->part.csd[d]));
+      PetscCall(PetscViewerASCIIPrintf(viewer, "\n"));
+    }
   }
   PetscCall(PetscViewerASCIIPopTab(viewer));
   if (sph->ts) PetscCall(TSView(sph->ts, viewer));
@@ -550,6 +573,7 @@ PetscErrorCode SPHDestroy(SPH *sph)
     (*sph)->fieldbuf.~vector<PetscReal>();
     (*sph)->history.~vector<PetscReal>();
     (*sph)->X0.~vector<PetscReal>();
+    (*sph)->ghost_shift.~vector<std::pair<PetscInt, PetscInt>>();
     (*sph)->probe_history.~vector<PetscReal>();
     (*sph)->extra_outputs.~vector<std::pair<std::string, PetscInt>>();
   }

@@ -91,6 +91,7 @@ typedef struct {
 typedef struct {
   PetscReal             lo[3];     /* grid origin = domain lower corner */
   PetscReal             cs;        /* cell size >= support radius + skin */
+  PetscReal             csd[3];    /* cell size per direction: cs, or along a periodic direction the period over a whole number of cells */
   PetscInt              nc[3];     /* cells per direction */
   PetscInt              bits;      /* bits per direction in the Morton key */
   std::vector<uint64_t> split;     /* size+1 splitters: rank r owns keys [split[r], split[r+1]) */
@@ -115,6 +116,7 @@ struct _p_SPH {
   PetscInt  nhist;            /* length of the history block: the longest of the case's solid models' */
   std::vector<std::pair<std::string, PetscInt>> extra_outputs; /* output fields the models add (name, components) */
   PetscReal domain_lo[3], domain_hi[3];
+  PetscBool periodic[3];      /* -sph_periodic: the domain's length along these directions is a period */
   PetscReal gravity[3];
   char      kernel_type[64];
   SPHKernel kernel;
@@ -190,6 +192,7 @@ struct _p_SPH {
   SPHPartition part;
   PetscInt  nown, nghost;
   PetscSF   halo;             /* roots: owned particles, leaves: ghost slots 0..nghost-1 */
+  std::vector<std::pair<PetscInt, PetscInt>> ghost_shift; /* periodic images: (ghost slot, shift code sum_d (s_d + 1) 3^d, s_d in -1, 0, 1) */
   MPI_Datatype unit_state, unit_derived, unit_grad;
   std::vector<PetscReal> Ug;  /* (nown+nghost)*9: solids' displacement gradient, for the hourglass control */
   std::vector<PetscReal> X;   /* (nown+nghost)*bs: state at the current stage */
@@ -226,6 +229,7 @@ PETSC_INTERN PetscErrorCode SPHPartitionSetUp_Private(SPH);          /* partitio
 PETSC_INTERN PetscErrorCode SPHPartitionRebalance_Private(SPH, PetscBool);
 PETSC_INTERN PetscErrorCode SPHMigrate_Private(SPH);
 PETSC_INTERN PetscErrorCode SPHRemoveOutside_Private(SPH);
+PETSC_INTERN void           SPHPeriodicWrap_Private(SPH, PetscReal[]);
 PETSC_INTERN PetscErrorCode SPHSortMorton_Private(SPH);
 PETSC_INTERN PetscErrorCode SPHComputeKeys_Private(SPH, const PetscReal *, PetscInt, PetscInt, uint64_t *);
 PETSC_INTERN PetscMPIInt    SPHKeyOwner_Private(const SPHPartition *, uint64_t);

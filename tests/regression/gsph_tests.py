@@ -450,6 +450,175 @@ def test_vertical_cut():
         print("H/30: N = %.2f %s (crest displacement %.4f m, %.4f m over the last fifth)" % (t["F"], "fails" if t["failed"] else "stands", t["displacement"], t["creep"]))
 
 
+def test_cohesive_collapse():
+    """A c-phi block collapse (examples/cohesive_collapse2d.yaml: Drucker-Prager, phi = 20 deg,
+    c = 300 Pa) against the same block without cohesion, at dp = 4 mm to 0.75 s (both at rest by
+    then): cohesion keeps a scarp steeper than 60 deg where the cohesionless deposit's slopes stay
+    below 30 deg, the run-out is shorter by more than 0.1 m and the failure line steeper by more
+    than 10 deg; behind the original crest the cohesive surface shows an open tension crack (a notch
+    deeper than 1.5 dp in the standing part, gsph-post collapse's surface_notches), the
+    cohesionless one none (doc/validation.md 10)."""
+    runs = {}
+    for c in (0, 300):
+        d, S, post = collapse_run("cohesive_collapse2d.yaml", 0.004, 0.25, "cohesive_%d" % c,
+                                  extra=["-soil_cohesion", str(c), "-sph_end_time", "0.75"])
+        runs[c] = (S, post)
+        print("c = %d Pa: run-out %.3f m, steepest slope %.1f deg, failure line %.1f deg, KE %.2e J, notches %s"
+              % (c, post["runout"], post["max_slope_deg"], post["failure_angle_plastic_deg"], S["kinetic_energy"],
+                 ", ".join("x %.3f depth %.1f dp" % (n["x"], n["depth"] / 0.004) for n in post["surface_notches"]) or "none"))
+        pe0 = 0.2 * 0.1 * 1850 * 9.81 * 0.05
+        if not S["kinetic_energy"] < 1e-3 * pe0:
+            fail("c = %d: the block has not come to rest by 0.75 s" % c)
+    (S0, p0), (S3, p3) = runs[0], runs[300]
+    if not (p3["max_slope_deg"] > 60 and p0["max_slope_deg"] < 30):
+        fail("cohesion does not keep a steep scarp (%.1f deg with c, %.1f without)" % (p3["max_slope_deg"], p0["max_slope_deg"]))
+    if not p3["runout"] < p0["runout"] - 0.1:
+        fail("the cohesive block runs out as far as the cohesionless one")
+    if not p3["failure_angle_plastic_deg"] > p0["failure_angle_plastic_deg"] + 10:
+        fail("the cohesive failure line is not steeper")
+    cracks = [n for n in p3["surface_notches"] if n["x"] < 0.2 - 2 * 0.004 and n["depth"] > 1.5 * 0.004]
+    if not cracks:
+        fail("no tension crack behind the crest of the cohesive block")
+    if p0["surface_notches"]:
+        fail("the cohesionless deposit shows notches")
+
+
+def slope_layer(d, extra, ranks=1):
+    """A plain run of examples/infinite_slope2d.yaml into d (HDF5, final state only); returns the summary."""
+    s = os.path.join(d, "summary.json")
+    run(case("infinite_slope2d.yaml") + ["-sph_output_format", "hdf5", "-sph_output_interval", "10", "-sph_output_dir", d, "-sph_summary", s, "-sph_monitor", "0"] + extra, ranks=ranks)
+    return summary(s)
+
+
+def solid_state_by_id(d):
+    with h5py.File(last_h5(d), "r") as h:
+        kind = np.asarray(h["/particle_fields/kind"]).ravel()
+        ids = np.asarray(h["/particle_fields/id"]).ravel().astype(np.int64)
+        x, sig, u = (np.asarray(h[k]) for k in ("/particles/position", "/particle_fields/stress", "/particle_fields/displacement"))
+    m = kind == 2
+    o = np.argsort(ids[m])
+    return ids[m][o], x[m][o], sig[m][o], u[m][o]
+
+
+def test_periodic():
+    """Periodic boundaries (-sph_periodic). (1) An elastic layer 1 m thick on a rough base, periodic
+    along x over 1 m, under gravity tilted by 30 deg (examples/infinite_slope2d.yaml with elastic
+    soil), loaded from zero stress and brought to rest by kinetic damping, against the exact infinite
+    slope: sigma_yy = rho g_y (H - y) and sigma_xx = sigma_zz = nu/(1 - nu) sigma_yy within 2% in
+    every row below the top two, sigma_xy = rho g_x (H - y) within 5% as a straight-line fit over
+    the rows (single rows carry an alternating row-to-row mode of up to +-15%), the surface
+    displacement rho g_x H^2 / (2 G) within 5%, every row uniform along x. (2) The same layer with the
+    domain and the bodies moved by 0.2 m along the period (the seam elsewhere in the layer) and (3)
+    on 2 ranks end in the same state by id to round-off. (4) A block periodic in x and y, with no
+    gravity and no walls, moving at (5, 2) m/s for 0.3 s (1.5 periods) at 1 and 2 ranks: every
+    particle at x0 + v t modulo the period to round-off, no stress, the probe's displacement
+    unwrapped across the seams (1.5, 0.6) m, all particles kept."""
+    rho, gx, gy, E, nu, H = 1850.0, 4.905, -8.495709211, 1.0e7, 0.3, 1.0
+    G = E / (2 * (1 + nu))
+    el = ["-soil_material", "elastic", "-soil_geostatic", "false"]
+    d0 = fresh("periodic_layer")
+    S = slope_layer(d0, el)
+    ids, x, sig, u = solid_state_by_id(d0)
+    print("layer: %d particles, KE %.2e J at %.1f s" % (len(ids), S["kinetic_energy"], S["final_time"]))
+    rows = np.unique(np.round(x[:, 1], 3))
+    ys, sxy = [], []
+    worst = 0.0
+    for k, yy in enumerate(rows):
+        r = np.abs(x[:, 1] - yy) < 0.01
+        depth = H - yy
+        syy_e, sxx_e = rho * gy * depth, nu / (1 - nu) * rho * gy * depth
+        if sig[r, 0].std() > 1e-6 * abs(syy_e) + 1e-9 or sig[r, 1].std() > 1e-6 * abs(syy_e) + 1e-9:
+            fail("row y = %.3f is not uniform along the period (sigma_xx spread %.3g Pa)" % (yy, sig[r, 0].std()))
+        if k < len(rows) - 2:
+            e = max(abs(sig[r, 1].mean() / syy_e - 1), abs(sig[r, 0].mean() / sxx_e - 1), abs(sig[r, 2].mean() / sxx_e - 1))
+            worst = max(worst, e)
+        ys.append(yy)
+        sxy.append(sig[r, 3].mean())
+    b, a = np.polyfit(ys, sxy, 1)
+    slope_e, base_e = -rho * gx, rho * gx * H
+    ux = u[x[:, 1] > rows[-1] - 0.01, 0].mean()
+    ux_e = rho * gx * H * H / (2 * G)
+    print("sigma_yy, sigma_xx, sigma_zz: worst row %.2f%% from exact; sigma_xy fit: slope %.1f Pa/m (exact %.1f), at the base %.1f Pa (exact %.1f); surface u_x %.3e m (exact %.3e)"
+          % (100 * worst, b, slope_e, a, base_e, ux, ux_e))
+    if worst > 0.02:
+        fail("the normal stresses of the layer are off the exact infinite slope by %.1f%%" % (100 * worst))
+    if abs(b / slope_e - 1) > 0.05 or abs(a / base_e - 1) > 0.05:
+        fail("the shear stress of the layer is off the exact infinite slope")
+    if abs(ux / ux_e - 1) > 0.05:
+        fail("the surface displacement of the layer is off the exact one")
+    if not S["kinetic_energy"] < 1e-6 * S["potential_energy"]:
+        fail("the layer has not come to rest")
+    # (2) the seam elsewhere, (3) two ranks
+    sh = 0.2
+    d1 = fresh("periodic_shifted")
+    slope_layer(d1, el + ["-sph_domain_lower", "%r,-0.25" % sh, "-sph_domain_upper", "%r,1.5" % (1 + sh), "-soil_lower", "%r,0" % sh, "-soil_upper", "%r,1" % (1 + sh),
+                          "-base_lower", "%r,-0.2" % sh, "-base_upper", "%r,0" % (1 + sh), "-sph_probe", "%r,0.975" % (0.525 + sh), "-sph_fos_control_point", "%r,0.975" % (0.525 + sh)])
+    d2 = fresh("periodic_2ranks")
+    slope_layer(d2, el, ranks=2)
+    scale = np.abs(sig).max()
+    for name, d, shift in (("seam moved by 0.2 m", d1, sh), ("2 ranks", d2, 0.0)):
+        i2, x2, s2, u2 = solid_state_by_id(d)
+        if not np.array_equal(i2, ids):
+            fail("%s: other particles" % name)
+        dx = (x2[:, 0] - shift) - x[:, 0]
+        dx -= np.round(dx)
+        ex = max(np.abs(dx).max(), np.abs(x2[:, 1] - x[:, 1]).max())
+        es = np.abs(s2 - sig).max() / scale
+        eu = np.abs(u2 - u).max()
+        print("%s: positions %.1e m, stress %.1e of its largest, displacement %.1e m from the first layer" % (name, ex, es, eu))
+        if ex > 1e-9 or es > 1e-7 or eu > 1e-9:
+            fail("%s: the periodic layer ends in another state" % name)
+    # (4) uniform motion through the seams of a doubly periodic block
+    v, t = (5.0, 2.0), 0.3
+    for ranks in (1, 2):
+        d = fresh("periodic_block_%d" % ranks)
+        s = os.path.join(d, "summary.json")
+        run(case("infinite_slope2d.yaml") + ["-sph_periodic", "x,y", "-sph_domain_lower", "0,0", "-sph_domain_upper", "1,1", "-sph_bodies", "soil", "-sph_gravity", "0,0",
+                                             "-soil_velocity", "%r,%r" % v, "-soil_material", "elastic", "-sph_kinetic_damping", "false", "-sph_damping_end_time", "0",
+                                             "-sph_end_time", repr(t), "-sph_probe", "0.525,0.525", "-sph_fos_control_point", "0.5,0.5", "-sph_output_format", "hdf5",
+                                             "-sph_output_interval", "10", "-sph_output_dir", d, "-sph_summary", s, "-sph_monitor", "0"], ranks=ranks)
+        S = summary(s)
+        i4, x4, s4, u4 = solid_state_by_id(d)
+        # the lattice: ids in row-major order over 20 x 20 points at (i + 1/2) dp
+        x0 = np.stack([(i4 % 20 + 0.5) * 0.05, (i4 // 20 + 0.5) * 0.05], axis=1)
+        dd = x4[:, :2] - (x0 + np.array(v) * t)
+        dd -= np.round(dd)
+        print("%d rank(s): %d particles, largest position error %.1e m, largest stress %.1e Pa, probe displacement %s m" % (ranks, len(i4), np.abs(dd).max(), np.abs(s4).max(), S["probe"]["displacement"][:2]))
+        if len(i4) != 400 or S["particles"] != 400:
+            fail("the periodic block lost particles")
+        if np.abs(dd).max() > 1e-9 or np.abs(s4).max() > 1e-6:
+            fail("the periodic block does not move as one through its seams")
+        if abs(S["probe"]["displacement"][0] - v[0] * t) > 1e-9 or abs(S["probe"]["displacement"][1] - v[1] * t) > 1e-9:
+            fail("the probe's displacement is not unwrapped across the periodic seams")
+
+
+def test_infinite_slope():
+    """The factor of safety of an infinite slope (examples/infinite_slope2d.yaml: a layer 1 m thick,
+    periodic along the slope, beta = 30 deg, Drucker-Prager with associated flow) by strength
+    reduction against the limit equilibrium of the slip plane at the base,
+    F = c / (gamma H sin(beta)) + tan(phi) / tan(beta), within 5%: c-phi (c = 7891 Pa, phi = 20 deg:
+    F = 1.50) and cohesionless (phi = 35 deg: F = tan 35 / tan 30 = 1.213); measured at H/20:
+    1.467 (-2.2%) and 1.184 (-2.4%), doc/validation.md 10."""
+    g, rho, H, beta = 9.81, 1850.0, 1.0, math.radians(30)
+    for name, c, phi, br in (("c-phi", 7891.0, 20.0, "1.2,1.8"), ("c = 0", 0.0, 35.0, "1.0,1.5")):
+        exact = c / (rho * g * H * math.sin(beta)) + math.tan(math.radians(phi)) / math.tan(beta)
+        d = fresh("infinite_slope")
+        s = os.path.join(d, "summary.json")
+        p = run(case("infinite_slope2d.yaml") + ["-soil_cohesion", repr(c), "-soil_friction_angle", repr(phi), "-soil_dilatancy_angle", repr(phi), "-sph_fos", "-sph_fos_bracket", br,
+                                                 "-sph_fos_tolerance", "0.01", "-sph_fos_final_run", "false", "-sph_output_interval", "0", "-sph_output_dir", d, "-sph_summary", s,
+                                                 "-sph_monitor", "0"], check=False)
+        print(p.stdout.strip())
+        if p.returncode:
+            print(p.stderr.strip()[-600:])
+            fail("%s: the factor-of-safety analysis failed" % name)
+        f = summary(s)["factor_of_safety"]
+        for t in f["trials"]:
+            print("   F = %.4f %s (surface displacement %.4f m, %.2e m over the last fifth)" % (t["F"], "fails" if t["failed"] else "stands", t["displacement"], t["creep"]))
+        print("%s: F = %.3f, limit equilibrium %.3f (%+.1f%%)" % (name, f["F"], exact, 100 * (f["F"] / exact - 1)))
+        if abs(f["F"] / exact - 1) > 0.05:
+            fail("%s: the factor of safety of the infinite slope is off the limit equilibrium by more than 5%%" % name)
+
+
 def test_soil_collapse_2d3d():
     """REFERENCES.md 4: the plane-strain collapse and the wide 3D block between free-slip side walls
     (examples/soil_collapse3d.yaml, 2 ranks) agree on the mid-plane deposit profile within 5% of the
