@@ -26,7 +26,7 @@ add_library(GSPH::gsph ALIAS gsph)
 target_include_directories(gsph
   PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/gsph>
          ${HDF5_INCLUDE_DIRS})
-target_link_libraries(gsph PUBLIC PkgConfig::PETSC MPI::MPI_CXX OpenMP::OpenMP_CXX Eigen3::Eigen)
+target_link_libraries(gsph PUBLIC PkgConfig::PETSC MPI::MPI_CXX OpenMP::OpenMP_CXX Eigen3::Eigen ${HDF5_C_LIBRARIES}) # HDF5: the checkpoint reader silences its diagnostics
 target_compile_options(gsph PRIVATE $<$<CXX_COMPILER_ID:GNU>:-Wall -Wno-unknown-pragmas>)
 
 # CGAL >= 5.5 (header-only; Debian libcgal-dev) for the closed-mesh shapes of gsph::geom. Its headers
@@ -60,7 +60,8 @@ set_target_properties(gsph_driver PROPERTIES OUTPUT_NAME gsph)
 target_link_libraries(gsph_driver PRIVATE gsph)
 target_compile_definitions(gsph_driver PRIVATE
   GSPH_SOURCE_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples"
-  GSPH_INSTALL_EXAMPLES_DIR="${CMAKE_INSTALL_FULL_DATADIR}/gsph/examples")
+  GSPH_INSTALL_EXAMPLES_DIR="${CMAKE_INSTALL_FULL_DATADIR}/gsph/examples"
+  GSPH_INSTALL_DATADIR="${CMAKE_INSTALL_DATADIR}" GSPH_BUILD_DIR="${PROJECT_BINARY_DIR}")
 install(DIRECTORY examples/ DESTINATION ${CMAKE_INSTALL_DATADIR}/gsph/examples)
 
 # gsph-material: the single-point material driver (SPHMaterialDrive)

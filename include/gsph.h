@@ -136,6 +136,17 @@ PETSC_EXTERN PetscErrorCode SPHWriteOutput(SPH);
 PETSC_EXTERN PetscErrorCode SPHWriteCheckpoint(SPH, const char[]);
 PETSC_EXTERN PetscErrorCode SPHWriteSummary(SPH, const char[]);
 
+/* Options checking. SPHSetUp refuses every option of the database that nothing has read by then
+   (PetscOptionsLeftGet: a misspelled name, a YAML key that maps to no option, an option of a body
+   that -sph_bodies does not list), naming each with the closest known option, unless
+   -sph_options_strict 0. The options PETSc reads only in PetscFinalize (-log_view, -malloc_dump,
+   -memory_view, -options_left, ...) are never refused. An application that reads options of its
+   own after SPHSetUp registers them first: SPHOptionsRegister("-app_steps"), or a whole prefix
+   with SPHOptionsRegister("-app_*"). SPHOptionsCheckUnused(comm) is the check itself (collective:
+   every rank raises the same error). */
+PETSC_EXTERN PetscErrorCode SPHOptionsRegister(const char[]);
+PETSC_EXTERN PetscErrorCode SPHOptionsCheckUnused(MPI_Comm);
+
 /* A one-line error handler for drivers: prints "gsph: error: <message>" once per error. */
 PETSC_EXTERN PetscErrorCode SPHErrorHandlerOneLine(MPI_Comm, int, const char *, const char *, PetscErrorCode, PetscErrorType, const char *, void *);
 

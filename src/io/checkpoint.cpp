@@ -1,10 +1,11 @@
 /*
    Checkpoint and restart (PETSc HDF5 viewer, one file for all ranks).
 
-   File layout (format version 3):
+   File layout (format version 4):
      /                    attributes: gsph_checkpoint (format version), gsph_version, dim, bs,
                           nranks, nbodies, bodies (names), materials (each body's material, "wall"
-                          for walls, comma separated), nhist, nparticles, time, step, dt, amax,
+                          for walls, comma separated), dp (each body's spacing, %.17g, comma
+                          separated), nhist, nparticles, time, step, dt, amax,
                           next_output, output_count, mass0, hmax, next_id, wall_violations,
                           n_output_times, n_history
      /particles/state     nparticles x bs, the swarm field "state", ranks' particles in rank order;
@@ -18,7 +19,18 @@
      /series/output_times n_output_times (absent when empty)
      /series/history      n_history (absent when empty)
 
-   Older formats are read too: version 2 had the solid state [x v rho | stress strain eps_p
+     (trailer)            32 bytes after the HDF5 file: "GSPHSUM1", the HDF5 file's length and a
+                          64-bit hash of it (little-endian), "GSPHEND1" (io/files.cpp)
+
+   A restart checks, before HDF5 reads the file, that the trailer matches the file (a truncated,
+   overwritten or bit-flipped checkpoint is refused with one line naming it, and HDF5 never parses
+   a damaged file), then that the checkpoint is one of this case: dimension, bodies (names, in
+   order), each body's material and spacing, each particle's smoothing length against its body's
+   h = h_factor dp, the attributes in range; then every particle's state (finite, positive density,
+   mass and h, below its sound speed: SPHValidateSetUp_Private).
+
+   Older formats are read too (without the trailer, which they lack, and the dp check): version 3
+   is version 4 without them; version 2 had the solid state [x v rho | stress strain eps_p
    displacement] (eps_p moves to the history slot of the equivalent plastic strain of the body's
    model) and no materials attribute; version 1 also kept 4 values per output time in
    /series/history instead of 5 (the failure-line angle is read as unknown, NaN).
@@ -37,6 +49,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <string>
 #include <vector>
@@ -45,7 +58,7 @@
   #error "GSPH checkpoints assume real double precision PETSc (PetscScalar == PetscReal == double)"
 #endif
 
-#define SPH_CHECKPOINT_VERSION 3
+#define SPH_CHECKPOINT_VERSION 4
 
 /* ids are stored as binary64 reals, exact below 2^53 */
 #define SPH_CHECKPOINT_ID_MAX ((PetscInt64)1 << 53)
@@ -169,6 +182,15 @@ PetscErrorCode SPHWriteCheckpoint(SPH sph, const char file[])
     PetscCall(PetscViewerHDF5WriteAttribute(viewer, "/", "nbodies", PETSC_INT, &sph->nbodies));
     PetscCall(PetscViewerHDF5WriteAttribute(viewer, "/", "bodies", PETSC_STRING, bodies.c_str()));
     PetscCall(PetscViewerHDF5WriteAttribute(viewer, "/", "materials", PETSC_STRING, materials.c_str()));
+    {
+      std::string dps;
+      char        v[64];
+      for (PetscInt b = 0; b < sph->nbodies; b++) {
+        PetscCall(PetscSNPrintf(v, sizeof(v), "%.17g", (double)sph->bodies[b].dp));
+        dps += std::string(b ? "," : "") + v;
+      }
+      PetscCall(PetscViewerHDF5WriteAttribute(viewer, "/", "dp", PETSC_STRING, dps.c_str()));
+    }
     PetscCall(PetscViewerHDF5WriteAttribute(viewer, "/", "nhist", PETSC_INT, &sph->nhist));
     PetscCall(PetscViewerHDF5WriteAttribute(viewer, "/", "nparticles", PETSC_LONG, &nparticles));
     PetscCall(PetscViewerHDF5WriteAttribute(viewer, "/", "time", PETSC_REAL, &sph->time));
@@ -245,6 +267,7 @@ PetscErrorCode SPHWriteCheckpoint(SPH sph, const char file[])
   PetscCall(PetscViewerHDF5PopGroup(viewer));
 
   PetscCall(PetscViewerDestroy(&viewer));
+  PetscCall(SPHFileAppendChecksum_Private(comm, tmp));
   PetscCall(SPHFileCommit_Private(comm, tmp, file));
   PetscCall(PetscInfo(sph, "checkpoint %s at step %" PetscInt_FMT ", t = %g\n", file, sph->step, (double)sph->time));
   PetscCall(PetscLogEventEnd(SPH_Checkpoint, 0, 0, 0, 0));
@@ -272,7 +295,26 @@ static int CheckFile(const char file[])
   return status;
 }
 
-PetscErrorCode SPHCheckpointRead_Private(SPH sph, const char file[])
+/* A comma-separated attribute string, split. */
+static PetscErrorCode ReadList(PetscViewer viewer, const char name[], std::vector<std::string> &out)
+{
+  char *v = NULL;
+
+  PetscFunctionBegin;
+  PetscCall(PetscViewerHDF5ReadAttribute(viewer, "/", name, PETSC_STRING, NULL, &v));
+  std::string m(v ? v : "");
+  PetscCall(PetscFree(v));
+  out.clear();
+  for (;;) {
+    const size_t comma = m.find(',');
+    out.push_back(m.substr(0, comma));
+    if (comma == std::string::npos) break;
+    m = m.substr(comma + 1);
+  }
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode ReadCheckpoint(SPH sph, const char file[], int trailer)
 {
   MPI_Comm    comm = PetscObjectComm((PetscObject)sph);
   PetscMPIInt rank, size;
@@ -280,17 +322,11 @@ PetscErrorCode SPHCheckpointRead_Private(SPH sph, const char file[])
   PetscInt    version, dim, bs, nranks, nbodies, n = 0;
   long        nparticles, next_id, nt, nh;
   PetscReal   hmax;
-  int         status = 0;
   std::vector<PetscReal> split;
 
   PetscFunctionBegin;
-  PetscCall(PetscLogEventBegin(SPH_Checkpoint, 0, 0, 0, 0));
   PetscCallMPI(MPI_Comm_rank(comm, &rank));
   PetscCallMPI(MPI_Comm_size(comm, &size));
-  if (rank == 0) status = CheckFile(file);
-  PetscCallMPI(MPI_Bcast(&status, 1, MPI_INT, 0, comm));
-  PetscCheck(status != 1, comm, PETSC_ERR_FILE_OPEN, "-sph_restart %s: cannot open the checkpoint (no such file, or not readable)", file);
-  PetscCheck(status != 2, comm, PETSC_ERR_FILE_UNEXPECTED, "-sph_restart %s: not a GSPH checkpoint (not an HDF5 file)", file);
   PetscCall(PetscViewerHDF5Open(comm, file, FILE_MODE_READ, &viewer));
   {
     PetscBool has;
@@ -299,10 +335,28 @@ PetscErrorCode SPHCheckpointRead_Private(SPH sph, const char file[])
   }
   PetscCall(ReadAttr(comm, viewer, file, "gsph_checkpoint", PETSC_INT, &version));
   PetscCheck(version >= 1 && version <= SPH_CHECKPOINT_VERSION, comm, PETSC_ERR_FILE_UNEXPECTED, "-sph_restart %s: checkpoint format %" PetscInt_FMT ", this GSPH reads formats 1 to %d", file, version, SPH_CHECKPOINT_VERSION);
+  PetscCheck(version < 4 || trailer, comm, PETSC_ERR_FILE_UNEXPECTED, "-sph_restart %s: the checkpoint (format %" PetscInt_FMT ") has lost its checksum trailer: truncated or corrupted", file, version);
   PetscCall(ReadAttr(comm, viewer, file, "dim", PETSC_INT, &dim));
   PetscCheck(dim == sph->dim, comm, PETSC_ERR_ARG_INCOMP, "-sph_restart %s: the checkpoint is %" PetscInt_FMT "D, but -sph_dim is %" PetscInt_FMT, file, dim, sph->dim);
   PetscCall(ReadAttr(comm, viewer, file, "nbodies", PETSC_INT, &nbodies));
-  PetscCheck(nbodies == sph->nbodies, comm, PETSC_ERR_ARG_INCOMP, "-sph_restart %s: the checkpoint has %" PetscInt_FMT " bodies, -sph_bodies names %" PetscInt_FMT, file, nbodies, sph->nbodies);
+  {
+    std::vector<std::string> names;
+    std::string              ours, theirs;
+    PetscCall(ReadList(viewer, "bodies", names));
+    for (PetscInt b = 0; b < sph->nbodies; b++) ours += std::string(b ? "," : "") + sph->bodies[b].name;
+    for (size_t b = 0; b < names.size(); b++) theirs += (b ? "," : "") + names[b];
+    PetscCheck(nbodies == sph->nbodies && ours == theirs, comm, PETSC_ERR_ARG_INCOMP, "-sph_restart %s: the checkpoint is of the bodies %s, -sph_bodies names %s: a checkpoint of another case", file, theirs.c_str(), ours.c_str());
+  }
+  if (version >= 4) {
+    std::vector<std::string> dps;
+    PetscCall(ReadList(viewer, "dp", dps));
+    PetscCheck((PetscInt)dps.size() == sph->nbodies, comm, PETSC_ERR_FILE_UNEXPECTED, "-sph_restart %s: the attribute dp lists %d spacings for %" PetscInt_FMT " bodies", file, (int)dps.size(), sph->nbodies);
+    for (PetscInt b = 0; b < sph->nbodies; b++) {
+      char ours[64];
+      PetscCall(PetscSNPrintf(ours, sizeof(ours), "%.17g", (double)sph->bodies[b].dp));
+      PetscCheck(dps[b] == ours, comm, PETSC_ERR_ARG_INCOMP, "-sph_restart %s: body %s has the spacing %g m in the checkpoint, %g m in this case (-%sdp or -sph_dp)", file, sph->bodies[b].name, atof(dps[b].c_str()), (double)sph->bodies[b].dp, sph->bodies[b].prefix);
+    }
+  }
   PetscCall(ReadAttr(comm, viewer, file, "bs", PETSC_INT, &bs));
   if (version >= 3) {
     char *mat = NULL;
@@ -337,6 +391,24 @@ PetscErrorCode SPHCheckpointRead_Private(SPH sph, const char file[])
   PetscCall(ReadAttr(comm, viewer, file, "wall_violations", PETSC_INT, &sph->wall_violations));
   PetscCall(ReadAttr(comm, viewer, file, "n_output_times", PETSC_LONG, &nt));
   PetscCall(ReadAttr(comm, viewer, file, "n_history", PETSC_LONG, &nh));
+  /* the header in range (a checkpoint of format <= 3 has no checksum: a damaged value shows here) */
+  {
+    const char *bad = NULL;
+    if (!(nranks >= 1)) bad = "nranks";
+    else if (!(std::isfinite(sph->time) && sph->time >= 0)) bad = "time";
+    else if (!(sph->step >= 0)) bad = "step";
+    else if (!(std::isfinite(sph->dt) && sph->dt >= 0)) bad = "dt";
+    else if (!std::isfinite(sph->amax)) bad = "amax";
+    else if (!std::isfinite(sph->next_output)) bad = "next_output";
+    else if (!(sph->output_count >= 0 && sph->output_count <= nt)) bad = "output_count";
+    else if (!(std::isfinite(sph->mass0) && sph->mass0 >= 0)) bad = "mass0";
+    else if (!(std::isfinite(hmax) && hmax > 0)) bad = "hmax";
+    else if (!(next_id >= 0 && next_id <= SPH_CHECKPOINT_ID_MAX && next_id >= nparticles)) bad = "next_id";
+    else if (!(sph->wall_violations >= 0)) bad = "wall_violations";
+    else if (!(nt >= 0 && nt <= 100000000)) bad = "n_output_times";
+    else if (!(nh >= 0 && nh <= 100000000 && nh % (version == 1 ? 4 : SPH_HISTORY_RECORD) == 0)) bad = "n_history";
+    PetscCheck(!bad, comm, PETSC_ERR_FILE_UNEXPECTED, "-sph_restart %s: the checkpoint's attribute %s is out of range: a corrupted checkpoint", file, bad);
+  }
   PetscCall(ReadArrayAll(comm, viewer, file, "/series", "output_times", (PetscInt)nt, sph->output_times));
   PetscCall(ReadArrayAll(comm, viewer, file, "/series", "history", (PetscInt)nh, sph->history));
   if (version == 1) { /* (t, kinetic, potential, front) records: the failure-line angle was not kept */
@@ -374,23 +446,44 @@ PetscErrorCode SPHCheckpointRead_Private(SPH sph, const char file[])
     PetscCall(DMSwarmGetField(sph->sw, SPH_FIELD_MASS, NULL, NULL, (void **)&mass));
     for (PetscInt p = 0; p < n; p++) mass[p] = buf[p];
     PetscCall(DMSwarmRestoreField(sph->sw, SPH_FIELD_MASS, NULL, NULL, (void **)&mass));
-    PetscCall(ReadArray(comm, viewer, file, "/particles", "h", n, 1, buf.data()));
+    std::vector<PetscReal> hbuf(n);
+    PetscCall(ReadArray(comm, viewer, file, "/particles", "h", n, 1, hbuf.data()));
     PetscCall(DMSwarmGetField(sph->sw, SPH_FIELD_H, NULL, NULL, (void **)&h));
-    for (PetscInt p = 0; p < n; p++) h[p] = buf[p];
+    for (PetscInt p = 0; p < n; p++) h[p] = hbuf[p];
     PetscCall(DMSwarmRestoreField(sph->sw, SPH_FIELD_H, NULL, NULL, (void **)&h));
     PetscCall(ReadArray(comm, viewer, file, "/particles", "id", n, 1, buf.data()));
+    PetscInt64 badid = -1, gbadid;
     PetscCall(DMSwarmGetField(sph->sw, SPH_FIELD_ID, NULL, NULL, (void **)&id));
-    for (PetscInt p = 0; p < n; p++) id[p] = (PetscInt64)buf[p];
+    for (PetscInt p = 0; p < n; p++) {
+      /* an id is an integer below next_id (compared as reals first: a damaged value may not fit) */
+      if (!(buf[p] >= 0 && buf[p] < (PetscReal)next_id && buf[p] == PetscFloorReal(buf[p]))) badid = p;
+      id[p] = badid == p ? -1 : (PetscInt64)buf[p];
+    }
     PetscCall(DMSwarmRestoreField(sph->sw, SPH_FIELD_ID, NULL, NULL, (void **)&id));
+    PetscCallMPI(MPI_Allreduce(&badid, &gbadid, 1, MPIU_INT64, MPI_MAX, comm));
+    PetscCheck(gbadid < 0, comm, PETSC_ERR_FILE_UNEXPECTED, "-sph_restart %s: a particle id is not an integer in [0, next_id = %ld): a corrupted checkpoint", file, next_id);
     PetscCall(ReadArray(comm, viewer, file, "/particles", "body", n, 1, buf.data()));
     PetscCall(DMSwarmGetField(sph->sw, SPH_FIELD_BODY, NULL, NULL, (void **)&body));
+    PetscInt badh = -1, gbadh;
     for (PetscInt p = 0; p < n; p++) {
-      body[p] = (PetscInt)buf[p];
-      if (body[p] < 0 || body[p] >= sph->nbodies) badbody = body[p] < 0 ? PETSC_MAX_INT : body[p];
+      const bool ok = buf[p] >= 0 && buf[p] < sph->nbodies && buf[p] == PetscFloorReal(buf[p]);
+      body[p]       = ok ? (PetscInt)buf[p] : 0;
+      if (!ok) badbody = PETSC_MAX_INT;
+      /* each particle's h is its body's h_factor dp (exact: the same product of the same options) */
+      else if (hbuf[p] != sph->bodies[body[p]].hfac * sph->bodies[body[p]].dp) badh = body[p];
     }
     PetscCall(MPIU_Allreduce(&badbody, &gbad, 1, MPIU_INT, MPI_MAX, comm));
-    if (gbad >= 0) PetscCall(DMSwarmRestoreField(sph->sw, SPH_FIELD_BODY, NULL, NULL, (void **)&body));
-    PetscCheck(gbad < 0, comm, PETSC_ERR_FILE_UNEXPECTED, "-sph_restart %s: a particle has body index %" PetscInt_FMT ", -sph_bodies names %" PetscInt_FMT " bodies", file, gbad, sph->nbodies);
+    PetscCall(MPIU_Allreduce(&badh, &gbadh, 1, MPIU_INT, MPI_MAX, comm));
+    PetscReal hc = -1, ghc = -1;
+    for (PetscInt p = 0; p < n && gbadh >= 0; p++)
+      if (body[p] == gbadh && hbuf[p] != sph->bodies[gbadh].hfac * sph->bodies[gbadh].dp) hc = hbuf[p];
+    if (gbad >= 0 || gbadh >= 0) PetscCall(DMSwarmRestoreField(sph->sw, SPH_FIELD_BODY, NULL, NULL, (void **)&body));
+    PetscCheck(gbad < 0, comm, PETSC_ERR_FILE_UNEXPECTED, "-sph_restart %s: a particle's body index is not one of the %" PetscInt_FMT " bodies: a corrupted checkpoint", file, sph->nbodies);
+    if (gbadh >= 0) {
+      PetscCall(MPIU_Allreduce(&hc, &ghc, 1, MPIU_REAL, MPIU_MAX, comm));
+      const SPHBody *B = &sph->bodies[gbadh];
+      SETERRQ(comm, PETSC_ERR_ARG_INCOMP, "-sph_restart %s: body %s has particles of smoothing length %g m in the checkpoint, this case gives h = h_factor dp = %g m (-%sdp, -%sh_factor)", file, B->name, (double)ghc, (double)(B->hfac * B->dp), B->prefix, B->prefix);
+    }
     PetscCall(DMSwarmGetField(sph->sw, SPH_FIELD_STATE, NULL, NULL, (void **)&state));
     if (version >= 3 || !sph->has_solid) std::copy(sbuf.begin(), sbuf.end(), state);
     else { /* the format-2 solid state: eps_p after the strain, then the displacement */
@@ -425,6 +518,59 @@ PetscErrorCode SPHCheckpointRead_Private(SPH sph, const char file[])
   PetscCall(TSSetTime(sph->ts, sph->time));
   sph->prepared = PETSC_FALSE;
   PetscCall(PetscInfo(sph, "restarted from %s (written on %" PetscInt_FMT " ranks): step %" PetscInt_FMT ", t = %g, %ld particles\n", file, nranks, sph->step, (double)sph->time, nparticles));
+  PetscFunctionReturn(0);
+}
+
+/* Keeps the first message of an error, for the one line that names the file. */
+typedef struct {
+  char msg[512];
+  int  set;
+} FirstError;
+
+static PetscErrorCode KeepFirstError(MPI_Comm comm, int line, const char *fun, const char *file, PetscErrorCode n, PetscErrorType p, const char *mess, void *ctx)
+{
+  FirstError *e = (FirstError *)ctx;
+  (void)comm; (void)line; (void)fun; (void)file;
+  if (p == PETSC_ERROR_INITIAL && !e->set) {
+    snprintf(e->msg, sizeof(e->msg), "%s", mess && mess[0] ? mess : "unknown error");
+    e->set = 1;
+  }
+  return n;
+}
+
+PetscErrorCode SPHCheckpointRead_Private(SPH sph, const char file[])
+{
+  MPI_Comm       comm = PetscObjectComm((PetscObject)sph);
+  PetscMPIInt    rank;
+  int            status[2] = {0, 0}; /* file status, trailer present */
+  PetscErrorCode ierr;
+  FirstError     first = {{0}, 0};
+  H5E_auto2_t    h5func;
+  void          *h5data;
+
+  PetscFunctionBegin;
+  PetscCall(PetscLogEventBegin(SPH_Checkpoint, 0, 0, 0, 0));
+  PetscCallMPI(MPI_Comm_rank(comm, &rank));
+  if (rank == 0) {
+    status[0] = SPHFileVerifyChecksum_Private(file, &status[1]);
+    if (!status[0]) status[0] = CheckFile(file);
+  }
+  PetscCallMPI(MPI_Bcast(status, 2, MPI_INT, 0, comm));
+  PetscCheck(status[0] != 1, comm, PETSC_ERR_FILE_OPEN, "-sph_restart %s: cannot open the checkpoint (no such file, or not readable)", file);
+  PetscCheck(status[0] != 3, comm, PETSC_ERR_FILE_UNEXPECTED, "-sph_restart %s: the checkpoint does not match its checksum: corrupted or truncated", file);
+  PetscCheck(status[0] != 2, comm, PETSC_ERR_FILE_UNEXPECTED, "-sph_restart %s: not a GSPH checkpoint (not an HDF5 file)", file);
+  /* HDF5's own diagnostics off (a damaged file of an old format would print a page of them), and
+     any error while reading reported as one line naming the file */
+  H5Eget_auto2(H5E_DEFAULT, &h5func, &h5data);
+  H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
+  PetscCall(PetscPushErrorHandler(KeepFirstError, &first));
+  ierr = ReadCheckpoint(sph, file, status[1]);
+  PetscCall(PetscPopErrorHandler());
+  H5Eset_auto2(H5E_DEFAULT, h5func, h5data);
+  if (ierr) {
+    if (!strncmp(first.msg, "-sph_restart", 12)) SETERRQ(comm, ierr, "%s", first.msg);
+    SETERRQ(comm, PETSC_ERR_FILE_READ, "-sph_restart %s: cannot read the checkpoint (truncated, or not a complete GSPH checkpoint): %s", file, first.msg);
+  }
   PetscCall(PetscLogEventEnd(SPH_Checkpoint, 0, 0, 0, 0));
   PetscFunctionReturn(0);
 }

@@ -11,10 +11,20 @@
 
 #include "../sph/sphimpl.h"
 
-/* Rename the fully written file tmp onto final. With a communicator of more than one rank this is
-   collective: a barrier (every rank has finished writing and closed the file), then rank 0 renames,
-   and every rank returns the same error. */
+/* Rename the fully written file tmp onto final, with fsync of the file and its directory before
+   the rename and of the directory after it. With a communicator of more than one rank this is
+   collective: a barrier (every rank has finished writing and closed the file), then rank 0 syncs
+   and renames, and every rank returns the same error. */
 PETSC_INTERN PetscErrorCode SPHFileCommit_Private(MPI_Comm, const char[], const char[]);
+
+/* Append the checksum trailer (32 bytes after the HDF5 data: "GSPHSUM1", the length and a 64-bit
+   hash of everything before it, "GSPHEND1") to a fully written checkpoint; collective (a barrier,
+   then rank 0). HDF5 readers ignore bytes past the file's end of address. */
+PETSC_INTERN PetscErrorCode SPHFileAppendChecksum_Private(MPI_Comm, const char[]);
+/* On the calling rank: 0 if the file's trailer matches its contents, or it has none
+   (*has_trailer 0: a checkpoint of format <= 3, or one cut short); 1 the file cannot be opened; 3
+   the trailer does not match (corrupted or truncated). */
+PETSC_INTERN int SPHFileVerifyChecksum_Private(const char[], int *);
 
 /* mkdir -p on rank 0 of the communicator, then a barrier; collective, the same error on every rank. */
 PETSC_INTERN PetscErrorCode SPHMakeDirectory_Private(MPI_Comm, const char[]);

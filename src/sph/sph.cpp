@@ -2,6 +2,7 @@
 #include "sphimpl.h"
 #include "../material/material.h"
 #include <petscdmswarm.h>
+#include <cctype>
 #include <cstring>
 
 PetscClassId  SPH_CLASSID;
@@ -93,6 +94,7 @@ PetscErrorCode SPHCreate(MPI_Comm comm, SPH *out)
   sph->unit_state          = MPI_DATATYPE_NULL;
   sph->unit_derived        = MPI_DATATYPE_NULL;
   sph->unit_grad           = MPI_DATATYPE_NULL;
+  sph->options_strict      = PETSC_TRUE;
   PetscCall(PetscStrcpy(sph->kernel_type, "cubic"));
   PetscCall(PetscStrcpy(sph->output_dir, "output"));
   *out = sph;
@@ -120,8 +122,13 @@ static PetscErrorCode SPHBodySetFromOptions(SPH sph, SPHBody *b, PetscReal dp_de
   PetscCall(PetscOptionsReal("-dp", "Particle spacing [m]", "None", b->dp, &b->dp, NULL));
   PetscCall(PetscSNPrintf(opt, sizeof(opt), "-%sdp", b->prefix));
   PetscCheck(b->dp > 0, comm, PETSC_ERR_ARG_OUTOFRANGE, "body %s: particle spacing %s (or -sph_dp) %g must be > 0", b->name, opt, (double)b->dp);
+  {
+    PetscReal ext = PETSC_MAX_REAL;
+    for (PetscInt d = 0; d < sph->dim; d++) ext = PetscMin(ext, sph->domain_hi[d] - sph->domain_lo[d]);
+    PetscCheck(b->dp <= ext, comm, PETSC_ERR_ARG_OUTOFRANGE, "body %s: particle spacing %s (or -sph_dp) %g m is larger than the domain (its smallest extent is %g m)", b->name, opt, (double)b->dp, (double)ext);
+  }
   PetscCall(PetscOptionsReal("-h_factor", "Smoothing length over particle spacing h/dp [-]", "None", b->hfac, &b->hfac, NULL));
-  PetscCheck(b->hfac > 0, comm, PETSC_ERR_ARG_OUTOFRANGE, "body %s: smoothing length factor -%sh_factor %g must be > 0 (h <= 0)", b->name, b->prefix, (double)b->hfac);
+  PetscCheck(b->hfac > 0 && b->hfac <= 10, comm, PETSC_ERR_ARG_OUTOFRANGE, "body %s: smoothing length factor -%sh_factor (or -sph_h_factor) %g is outside (0, 10]", b->name, b->prefix, (double)b->hfac);
   n = sph->dim;
   PetscCall(PetscOptionsRealArray("-velocity", "Initial (fluid) or prescribed (wall) velocity [m/s]", "None", b->velocity, &n, NULL));
   if (kind == SPH_BODY_SOLID) {
@@ -146,7 +153,8 @@ static PetscErrorCode SPHBodySetFromOptions(SPH sph, SPHBody *b, PetscReal dp_de
   } else if (kind == SPH_BODY_WALL) {
     PetscReal rho = -1;
     PetscCall(PetscOptionsEList("-wall_slip", "Wall condition for the fluid: noslip or freeslip", "None", SPHWallSlips, 2, SPHWallSlips[slip], &slip, NULL));
-    PetscCall(PetscOptionsInt("-layers", "Number of wall particle layers of a tank, and of a wall from a shape other than block (default: enough to fill the kernel support)", "None", b->layers, &b->layers, NULL));
+    PetscCall(PetscOptionsInt("-layers", "Number of wall particle layers of a tank, and of a wall from a shape other than block (default: enough to fill the kernel support)", "None", b->layers, &b->layers, &set));
+    PetscCheck(!set || (b->layers >= 1 && b->layers <= 100), comm, PETSC_ERR_ARG_OUTOFRANGE, "body %s: -%slayers %" PetscInt_FMT " is outside [1, 100]", b->name, b->prefix, b->layers);
     PetscCall(PetscOptionsBool("-open_top", "Tank without a lid", "None", b->open_top, &b->open_top, NULL));
     PetscCall(PetscOptionsReal("-density", "Reference density of the wall particles' mass, normally the fluid's [kg/m^3] (required)", "None", rho, &rho, &set));
     PetscCall(PetscSNPrintf(opt, sizeof(opt), "-%sdensity", b->prefix));
@@ -201,6 +209,7 @@ PetscErrorCode SPHSetFromOptions(SPH sph)
   PetscFunctionBegin;
   PetscValidHeaderSpecific(sph, SPH_CLASSID, 1);
   PetscCall(SPHKernelGetTypes(&ntypes, &ktypes));
+  PetscCall(SPHOptionsSetFromOptions_Private(sph));
   PetscObjectOptionsBegin((PetscObject)sph);
   PetscOptionsHeadBegin(PetscOptionsObject, "Domain and physics");
   PetscCall(PetscOptionsInt("-sph_dim", "Spatial dimension (2: plane, 3)", "None", sph->dim, &sph->dim, NULL));
@@ -317,6 +326,8 @@ PetscErrorCode SPHSetFromOptions(SPH sph)
   }
   for (PetscInt b = 0; b < sph->nbodies; b++) {
     PetscCheck(sph->bodies[b].name[0], comm, PETSC_ERR_ARG_WRONG, "-sph_bodies: body %" PetscInt_FMT " has an empty name", b);
+    for (const char *c = sph->bodies[b].name; *c; c++) /* the name is the prefix of the body's options */
+      PetscCheck(isalnum((unsigned char)*c) || *c == '_', comm, PETSC_ERR_ARG_WRONG, "-sph_bodies: the body name %s has a character other than a letter, a digit or _", sph->bodies[b].name);
     for (PetscInt c = 0; c < b; c++) PetscCheck(strcmp(sph->bodies[b].name, sph->bodies[c].name), comm, PETSC_ERR_ARG_WRONG, "-sph_bodies lists the body %s twice", sph->bodies[b].name);
   }
   for (PetscInt k = 0; k < sph->nshapes; k++) {
@@ -366,7 +377,7 @@ PetscErrorCode SPHSetFromOptions(SPH sph)
   PetscCall(TSSetExactFinalTime(sph->ts, TS_EXACTFINALTIME_MATCHSTEP));
   PetscCall(TSSetMaxTime(sph->ts, PETSC_MAX_REAL));
   PetscCall(TSSetFromOptions(sph->ts));
-
+  PetscCall(SPHValidateOptions_Private(sph));
   PetscFunctionReturn(0);
 }
 
@@ -378,6 +389,7 @@ PetscErrorCode SPHSetUp(SPH sph)
   PetscValidHeaderSpecific(sph, SPH_CLASSID, 1);
   if (sph->setupcalled) PetscFunctionReturn(0);
   PetscCheck(sph->nbodies > 0, comm, PETSC_ERR_ORDER, "Call SPHSetFromOptions() before SPHSetUp()");
+  if (sph->options_strict) PetscCall(SPHOptionsCheckUnused(comm));
   PetscCall(PetscLogEventBegin(SPH_Setup, 0, 0, 0, 0));
   sph->has_solid = 0;
   for (PetscInt b = 0; b < sph->nbodies; b++)
@@ -422,6 +434,7 @@ PetscErrorCode SPHSetUp(SPH sph)
     PetscCall(SPHGetDiagnostics(sph, &dg));
     if (!sph->restart_file[0]) sph->mass0 = dg.mass;
   }
+  PetscCall(SPHValidateSetUp_Private(sph));
   PetscCall(SPHProbeSetUp_Private(sph));
   PetscCall(PetscTime(&sph->wall_start));
   sph->setupcalled = PETSC_TRUE;

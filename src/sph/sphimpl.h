@@ -18,6 +18,7 @@
 #include <petscdmswarm.h>
 #include <petscsf.h>
 #include <petsc/private/petscimpl.h>
+#include "options.h"
 #include <cstdint>
 #include <string>
 #include <utility>
@@ -190,6 +191,8 @@ struct _p_SPH {
   PetscInt64 pairs;           /* pair interactions inside the support, accumulated over RHS calls */
   PetscInt64 rhs_calls;
 
+  PetscBool options_strict;    /* -sph_options_strict: SPHSetUp refuses options nothing read */
+
   /* monitors */
   PetscInt      nmon;
   SPHMonitorFn  mon[8];
@@ -230,6 +233,9 @@ PETSC_INTERN PetscErrorCode SPHSolidReturn_Private(SPH, PetscReal *);
 PETSC_INTERN PetscErrorCode TSCreate_SPHVerlet(TS);                  /* sph/verlet.cpp */
 PETSC_INTERN PetscErrorCode TSSPHVerletInvalidate_Private(TS);
 PETSC_INTERN PetscErrorCode SPHPrepareStep_Private(SPH);             /* sph/solve.cpp */
+PETSC_INTERN PetscErrorCode SPHOptionsSetFromOptions_Private(SPH);   /* sph/options.cpp */
+PETSC_INTERN PetscErrorCode SPHValidateOptions_Private(SPH);         /* sph/validate.cpp */
+PETSC_INTERN PetscErrorCode SPHValidateSetUp_Private(SPH);
 PETSC_INTERN PetscErrorCode SPHProbeSetUp_Private(SPH);              /* diagnostics/probe.cpp */
 PETSC_INTERN PetscErrorCode SPHProbeRecord_Private(SPH);
 PETSC_INTERN PetscErrorCode SPHHistoryRecord_Private(SPH);           /* diagnostics/diagnostics.cpp */
