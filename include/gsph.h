@@ -39,6 +39,11 @@ PETSC_EXTERN PetscErrorCode SPHFinalizePackage(void);
 PETSC_EXTERN PetscErrorCode SPHCreate(MPI_Comm, SPH *);
 PETSC_EXTERN PetscErrorCode SPHSetFromOptions(SPH);
 PETSC_EXTERN PetscErrorCode SPHSetUp(SPH);
+/* SPHStep: one time step (dt from the CFL, force and skin conditions, or -sph_dt), clipped so that
+   it ends at -sph_end_time; then the monitors. Once the end time is reached it refuses to step
+   (an error; raise -sph_end_time to go on). It writes no output: SPHWriteOutput and
+   SPHWriteCheckpoint do, and SPHSolve, which steps to the end time, writes them at the intervals
+   the options set. */
 PETSC_EXTERN PetscErrorCode SPHStep(SPH);
 PETSC_EXTERN PetscErrorCode SPHSolve(SPH);
 PETSC_EXTERN PetscErrorCode SPHView(SPH, PetscViewer);
@@ -49,6 +54,9 @@ PETSC_EXTERN PetscErrorCode SPHGetDimension(SPH, PetscInt *);
 PETSC_EXTERN PetscErrorCode SPHGetTime(SPH, PetscReal *);
 PETSC_EXTERN PetscErrorCode SPHGetStepNumber(SPH, PetscInt *);
 PETSC_EXTERN PetscErrorCode SPHGetTimeStep(SPH, PetscReal *);
+/* SPHGetNumberOfParticles(sph, &nlocal, &nglobal): nlocal the particles this rank owns (ghosts are
+   never counted), nglobal their sum over the solver's communicator, walls included; either pointer
+   may be NULL (nglobal != NULL makes the call collective). */
 PETSC_EXTERN PetscErrorCode SPHGetNumberOfParticles(SPH, PetscInt *, PetscInt *);
 PETSC_EXTERN PetscErrorCode SPHGetTS(SPH, TS *);
 
@@ -115,11 +123,21 @@ typedef struct {
 } SPHOscillation;
 PETSC_EXTERN PetscErrorCode SPHAnalyzeOscillation(PetscInt, const PetscReal[], const PetscReal[], PetscInt, SPHOscillation *);
 
-/* Particle access: a pointer to the owned particles' values of one output field
-   ("position", "velocity", "density", "pressure", "mass", "h", "id", "body",
-   "kind" (0 fluid, 1 wall, 2 solid), "rank", and for solids "stress" (6: xx yy zz xy yz xz),
-   "plastic_strain", "displacement"; 0 on other particles).
-   The data are copied into a buffer owned by the solver, valid until the next call. */
+/* Particle access: SPHGetParticleField(sph, name, &n, &bs, &data) gives the values of one field of
+   the particles this rank owns, in the rank's current (Morton) order:
+     n     the number of owned particles (SPHGetNumberOfParticles's nlocal),
+     bs    the values per particle: dim for "position", "velocity" and "displacement" (not padded),
+           6 for "stress", a model's own size for its fields, 1 for the rest,
+     data  n * bs reals, particle after particle (particle p's c-th value is data[p * bs + c]).
+   Fields: "position", "velocity", "density", "pressure", "mass", "h", "id" (the global id, an
+   integer < 2^53 stored as a real), "body" (the index into -sph_bodies), "kind" (0 fluid, 1 wall,
+   2 solid), "rank", and for solids "stress" (xx yy zz xy yz xz, Pa, tension positive),
+   "plastic_strain", "displacement" (0 on other particles), and each material model's own output
+   fields (as in the output files, e.g. Mohr-Coulomb's "yield_mode").
+   Buffer lifetime: data point into ONE buffer owned by the solver, which the next
+   SPHGetParticleField call reuses (and SPHStep, SPHSolve, SPHWriteOutput and SPHWriteCheckpoint
+   call it): copy what you keep before the next call. n and bs may be NULL, data may not. Not
+   collective. An unknown name is an error. */
 PETSC_EXTERN PetscErrorCode SPHGetParticleField(SPH, const char[], PetscInt *, PetscInt *, const PetscReal **);
 
 /* Topology changes between steps: remove owned particles by local index, or add particles that are
@@ -127,7 +145,10 @@ PETSC_EXTERN PetscErrorCode SPHGetParticleField(SPH, const char[], PetscInt *, P
 PETSC_EXTERN PetscErrorCode SPHRemoveParticles(SPH, PetscInt, const PetscInt[]);
 PETSC_EXTERN PetscErrorCode SPHAddParticleCopies(SPH, PetscInt, const PetscInt[], const PetscReal[]);
 
-/* Monitors: called after every step (and once after set-up with step 0). */
+/* Monitors: fn(sph, step, time, ctx) is called after every step, by SPHStep itself (so also when
+   an application steps with SPHStep rather than SPHSolve), and once with step 0 before the first
+   step of a fresh run (not of a restart); at most 8, called in the order set; destroy(&ctx) at
+   SPHDestroy. */
 typedef PetscErrorCode (*SPHMonitorFn)(SPH, PetscInt, PetscReal, void *);
 PETSC_EXTERN PetscErrorCode SPHMonitorSet(SPH, SPHMonitorFn, void *, PetscErrorCode (*)(void **));
 

@@ -156,6 +156,7 @@ PetscErrorCode SPHWriteCheckpoint(SPH sph, const char file[])
   PetscCallMPI(MPI_Comm_size(comm, &size));
   PetscCall(DMSwarmGetLocalSize(sph->sw, &n));
   PetscCheck(sph->part.split.size() == (size_t)size + 1, comm, PETSC_ERR_PLIB, "partition has %" PetscInt_FMT " splitters for %d ranks", (PetscInt)sph->part.split.size(), (int)size);
+  PetscCall(SPHOutputCleanStale_Private(sph));
   PetscCall(SPHMakeParentDirectory_Private(comm, file));
   PetscCall(PetscSNPrintf(tmp, sizeof(tmp), "%s.tmp", file));
   PetscCall(PetscViewerHDF5Open(comm, tmp, FILE_MODE_WRITE, &viewer));

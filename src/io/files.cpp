@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cstdint>
 #include <cstring>
+#include <dirent.h>
 #include <string>
 #include <fcntl.h>
 #include <sys/stat.h>
@@ -259,5 +260,41 @@ PetscErrorCode SPHReduceErrno_Private(MPI_Comm comm, int err, int *gerr, PetscMP
   PetscCallMPI(MPI_Allreduce(&in, &out, 1, MPI_2INT, MPI_MAXLOC, comm));
   *gerr  = out.val;
   *grank = out.rank;
+  PetscFunctionReturn(0);
+}
+
+/* rank 0: remove the temporary files an interrupted run left (GSPH's own names only: particles*.tmp
+   and checkpoint_*.tmp in the directory, particles_*.tmp in vtk/ and h5/); the number removed. */
+static int CleanDirectory(const std::string &dir, bool top)
+{
+  DIR *d = opendir(dir.c_str());
+  int  removed = 0;
+  if (!d) return 0;
+  for (struct dirent *e = readdir(d); e; e = readdir(d)) {
+    const std::string name = e->d_name;
+    const bool        tmp  = name.size() > 4 && name.compare(name.size() - 4, 4, ".tmp") == 0;
+    const bool        ours = name.compare(0, 9, "particles") == 0 || (top && name.compare(0, 11, "checkpoint_") == 0);
+    if (tmp && ours && unlink((dir + "/" + name).c_str()) == 0) removed++;
+  }
+  closedir(d);
+  return removed;
+}
+
+PetscErrorCode SPHOutputCleanStale_Private(SPH sph)
+{
+  MPI_Comm    comm = PetscObjectComm((PetscObject)sph);
+  PetscMPIInt rank;
+  int         removed = 0;
+
+  PetscFunctionBegin;
+  if (sph->outdir_cleaned) PetscFunctionReturn(0);
+  sph->outdir_cleaned = PETSC_TRUE;
+  PetscCallMPI(MPI_Comm_rank(comm, &rank));
+  if (rank == 0) {
+    const std::string dir = sph->output_dir;
+    removed = CleanDirectory(dir, true) + CleanDirectory(dir + "/vtk", false) + CleanDirectory(dir + "/h5", false);
+  }
+  PetscCallMPI(MPI_Bcast(&removed, 1, MPI_INT, 0, comm));
+  if (removed) PetscCall(PetscInfo(sph, "removed %d temporary files an interrupted run left in %s\n", removed, sph->output_dir));
   PetscFunctionReturn(0);
 }

@@ -5,7 +5,10 @@
         /                    attributes time, step, output_index, npoints, dim
         /particles/position  N x 3 Float64 (z = 0 in 2D)
         /particles/ids       N x 1 PetscInt 0..N-1: the Polyvertex connectivity XDMF needs
-        /particle_fields/    velocity (N x 3), density, pressure, mass, h, id, body, rank (N)
+        /particle_fields/    velocity (N x 3), density, pressure, mass, h, id, body, rank (N), stress
+                             (N x 6: xx yy zz xy yz xz, GSPH's Voigt order) and stress_tensor (N x 9:
+                             the same tensor row by row, xx xy xz yx yy yz zx zy zz), the models'
+                             own fields (doc/output.md)
      <output_dir>/particles.xmf         rank 0: temporal collection of every step in
                                         sph->output_times, Polyvertex grids over the .h5 files
 
@@ -39,6 +42,20 @@ static PetscErrorCode ViewField(SPH sph, PetscViewer viewer, const char field[],
   PetscCall(PetscObjectSetName((PetscObject)x, name));
   PetscCall(VecView(x, viewer));
   PetscCall(VecDestroy(&x));
+  if (nc == 6) {
+    /* a symmetric tensor also as its full 3 x 3 matrix, row by row, for XDMF's Tensor type: the XDMF
+       readers expand XDMF's own Tensor6 as (xx, xy, xz, yy, yz, zz), not GSPH's Voigt order */
+    static const int full[9] = {0, 3, 5, 3, 1, 4, 5, 4, 2}; /* xx xy xz / yx yy yz / zx zy zz from xx yy zz xy yz xz */
+    std::vector<PetscScalar> t((size_t)n * 9);
+    char                     tname[160];
+    for (PetscInt p = 0; p < n; p++)
+      for (int c = 0; c < 9; c++) t[(size_t)p * 9 + c] = buf[(size_t)p * 6 + full[c]];
+    PetscCall(PetscSNPrintf(tname, sizeof(tname), "%s_tensor", name));
+    PetscCall(VecCreateMPIWithArray(comm, 9, n * 9, PETSC_DECIDE, t.data(), &x));
+    PetscCall(PetscObjectSetName((PetscObject)x, tname));
+    PetscCall(VecView(x, viewer));
+    PetscCall(VecDestroy(&x));
+  }
   PetscFunctionReturn(0);
 }
 
@@ -122,9 +139,11 @@ static int WriteXMF(SPH sph, const char path[], const std::vector<PetscReal> &ti
       const char *fname = SPHOutputFieldName_Private(sph, f);
       char dataset[128];
       const int nc = SPHOutputComponents_Private(sph, fname);
-      snprintf(dataset, sizeof(dataset), "/particle_fields/%s", fname);
-      fprintf(fp, "        <Attribute Name=\"%s\" AttributeType=\"%s\" Center=\"Node\">\n", fname, nc == 3 ? "Vector" : (nc == 6 ? "Tensor6" : (nc == 1 ? "Scalar" : "Matrix")));
-      XMFDataItem(fp, "          ", N, nc, "Float", (int)sizeof(PetscScalar), k, dataset);
+      /* a symmetric tensor (6 components in the .h5) is given as its full 3 x 3 Tensor, which both of
+         ParaView's XDMF readers read as written; XDMF's Tensor6 has another component order */
+      snprintf(dataset, sizeof(dataset), "/particle_fields/%s%s", fname, nc == 6 ? "_tensor" : "");
+      fprintf(fp, "        <Attribute Name=\"%s\" AttributeType=\"%s\" Center=\"Node\">\n", fname, nc == 3 ? "Vector" : (nc == 6 ? "Tensor" : (nc == 1 ? "Scalar" : "Matrix")));
+      XMFDataItem(fp, "          ", N, nc == 6 ? 9 : nc, "Float", (int)sizeof(PetscScalar), k, dataset);
       fprintf(fp, "        </Attribute>\n");
     }
     fprintf(fp, "      </Grid>\n");

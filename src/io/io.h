@@ -26,6 +26,10 @@ PETSC_INTERN PetscErrorCode SPHFileAppendChecksum_Private(MPI_Comm, const char[]
    the trailer does not match (corrupted or truncated). */
 PETSC_INTERN int SPHFileVerifyChecksum_Private(const char[], int *);
 
+/* Remove the temporary files (*.tmp of GSPH's names) an interrupted run left in the output
+   directory; once per solver, before its first write there. Collective. */
+PETSC_INTERN PetscErrorCode SPHOutputCleanStale_Private(SPH);
+
 /* mkdir -p on rank 0 of the communicator, then a barrier; collective, the same error on every rank. */
 PETSC_INTERN PetscErrorCode SPHMakeDirectory_Private(MPI_Comm, const char[]);
 

@@ -160,6 +160,7 @@ PetscErrorCode SPHWriteOutput(SPH sph)
 {
   PetscFunctionBegin;
   PetscCall(PetscLogEventBegin(SPH_Output, 0, 0, 0, 0));
+  PetscCall(SPHOutputCleanStale_Private(sph));
   PetscCall(SPHPrepareStep_Private(sph));
   PetscCall(SPHHistoryRecord_Private(sph));
   sph->output_times.push_back(sph->time);

@@ -22,6 +22,14 @@ static const char *VTKByteOrder(void)
   return *(const unsigned char *)&one ? "LittleEndian" : "BigEndian";
 }
 
+/* A symmetric tensor has 6 components in VTK's own order (xx yy zz xy yz xz, that of
+   vtkMath::TensorFromSymmetricTensor and ParaView's tensor filters), which is GSPH's Voigt order:
+   the names say so in the file. */
+static const char *ComponentNames(int nc)
+{
+  return nc == 6 ? " ComponentName0=\"XX\" ComponentName1=\"YY\" ComponentName2=\"ZZ\" ComponentName3=\"XY\" ComponentName4=\"YZ\" ComponentName5=\"XZ\"" : "";
+}
+
 /* fwrite that remembers the first failure in *err */
 static void Put(FILE *fp, const void *data, size_t size, size_t count, int *err)
 {
@@ -73,7 +81,7 @@ static PetscErrorCode WritePiece(SPH sph, const char path[], int *err)
   for (PetscInt f = 0; f < SPHOutputNumberOfFields_Private(sph); f++) {
     const char *name = SPHOutputFieldName_Private(sph, f);
     const int   nc   = SPHOutputComponents_Private(sph, name);
-    fprintf(fp, "        <DataArray type=\"Float64\" Name=\"%s\" NumberOfComponents=\"%d\" format=\"appended\" offset=\"%llu\"/>\n", name, nc, (unsigned long long)off);
+    fprintf(fp, "        <DataArray type=\"Float64\" Name=\"%s\" NumberOfComponents=\"%d\"%s format=\"appended\" offset=\"%llu\"/>\n", name, nc, ComponentNames(nc), (unsigned long long)off);
     off += sizeof(uint64_t) + (uint64_t)n * nc * sizeof(double);
   }
   fprintf(fp, "      </PointData>\n      <Points>\n");
@@ -116,7 +124,10 @@ static int WritePVTU(SPH sph, const char path[], PetscInt k, PetscMPIInt size)
   if (!fp) return errno ? errno : EIO;
   fprintf(fp, "<?xml version=\"1.0\"?>\n<VTKFile type=\"PUnstructuredGrid\" version=\"1.0\" byte_order=\"%s\" header_type=\"UInt64\">\n", VTKByteOrder());
   fprintf(fp, "  <PUnstructuredGrid GhostLevel=\"0\">\n    <PPointData Scalars=\"density\" Vectors=\"velocity\">\n");
-  for (PetscInt f = 0; f < SPHOutputNumberOfFields_Private(sph); f++) fprintf(fp, "      <PDataArray type=\"Float64\" Name=\"%s\" NumberOfComponents=\"%d\"/>\n", SPHOutputFieldName_Private(sph, f), SPHOutputComponents_Private(sph, SPHOutputFieldName_Private(sph, f)));
+  for (PetscInt f = 0; f < SPHOutputNumberOfFields_Private(sph); f++) {
+    const int nc = SPHOutputComponents_Private(sph, SPHOutputFieldName_Private(sph, f));
+    fprintf(fp, "      <PDataArray type=\"Float64\" Name=\"%s\" NumberOfComponents=\"%d\"%s/>\n", SPHOutputFieldName_Private(sph, f), nc, ComponentNames(nc));
+  }
   fprintf(fp, "    </PPointData>\n    <PPoints>\n      <PDataArray type=\"Float64\" Name=\"Points\" NumberOfComponents=\"3\"/>\n    </PPoints>\n");
   for (PetscMPIInt r = 0; r < size; r++) fprintf(fp, "    <Piece Source=\"vtk/particles_%06lld_%04d.vtu\"/>\n", (long long)k, (int)r);
   fprintf(fp, "  </PUnstructuredGrid>\n</VTKFile>\n");

@@ -64,7 +64,8 @@ PetscErrorCode SPHNeighboursBuild_Private(SPH sph)
       const PetscReal *xi = X + (size_t)i * bs;
       const PetscBool  wi = (PetscBool)(sph->bparams[B[i]].kind == SPH_BODY_WALL);
       const PetscInt   ci[3] = {cell[3 * i], cell[3 * i + 1], dim == 3 ? cell[3 * i + 2] : 0};
-      PetscInt         cnt = 0, *out = pass ? &nidx[noff[i]] : NULL;
+      /* nidx.data() + offset, not &nidx[offset]: the lists may be empty (nidx.data() may be null) */
+      PetscInt         cnt = 0, *out = pass ? nidx.data() + noff[i] : NULL;
       for (PetscInt dz = -kz; dz <= kz; dz++) {
         const PetscInt cz = ci[2] + dz;
         if (dim == 3 && (cz < cmin[2] || cz > cmax[2])) continue;

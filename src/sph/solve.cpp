@@ -12,6 +12,7 @@
 */
 #include "sphimpl.h"
 #include "../material/models.h"
+#include "../io/io.h"
 #include <petscdmswarm.h>
 #include <cmath>
 
@@ -219,12 +220,25 @@ static PetscErrorCode SPHCheckState(SPH sph)
   if (gbad != INT64_MAX) {
     if (bad != gbad) badv = -1;
     PetscCall(MPIU_Allreduce(&badv, &gbadv, 1, MPIU_REAL, MPIU_MAX, comm));
+    if (sph->dt_fixed > 0) SETERRQ(comm, PETSC_ERR_FP, "blow-up at step %" PetscInt_FMT " (t = %g s): particle id %" PetscInt64_FMT " has a non-finite state, non-positive density or speed %g m/s at or above its sound speed; reduce the fixed time step -sph_dt %g s (or leave it out: dt then follows the CFL condition)", sph->step, (double)sph->time, gbad, (double)gbadv, (double)sph->dt_fixed);
     SETERRQ(comm, PETSC_ERR_FP, "blow-up at step %" PetscInt_FMT " (t = %g s): particle id %" PetscInt64_FMT " has a non-finite state, non-positive density or speed %g m/s at or above its sound speed; reduce -sph_cfl or raise the sound speed", sph->step, (double)sph->time, gbad, (double)gbadv);
   }
   PetscCall(MPIU_Allreduce(&outside, &gout, 1, MPIU_INT, MPI_SUM, comm));
   sph->wall_violations = PetscMax(sph->wall_violations, gout);
   PetscFunctionReturn(0);
 }
+
+/* The monitors of SPHMonitorSet, once per step (SPHStep calls them, and SPHSolve through it). */
+static PetscErrorCode SPHMonitorCall(SPH sph)
+{
+  PetscFunctionBegin;
+  if (sph->monitored_step == sph->step) PetscFunctionReturn(0);
+  sph->monitored_step = sph->step;
+  for (PetscInt i = 0; i < sph->nmon; i++) PetscCall((*sph->mon[i])(sph, sph->step, sph->time, sph->monctx[i]));
+  PetscFunctionReturn(0);
+}
+
+static PetscBool SPHEndReached(SPH sph) { return (PetscBool)(sph->time >= sph->end_time * (1 - 1e-12)); }
 
 PetscErrorCode SPHStep(SPH sph)
 {
@@ -234,6 +248,10 @@ PetscErrorCode SPHStep(SPH sph)
   PetscFunctionBegin;
   PetscValidHeaderSpecific(sph, SPH_CLASSID, 1);
   if (!sph->setupcalled) PetscCall(SPHSetUp(sph));
+  /* a step past the end time would be a sliver of a step (dt clipped to what is left), and the next
+     one another: refuse it */
+  PetscCheck(!SPHEndReached(sph), PetscObjectComm((PetscObject)sph), PETSC_ERR_ARG_WRONGSTATE, "SPHStep at t = %.10g s, step %" PetscInt_FMT ": the end time -sph_end_time %g s is reached (raise it to go on)", (double)sph->time, sph->step, (double)sph->end_time);
+  if (sph->step == 0 && !sph->restart_file[0]) PetscCall(SPHMonitorCall(sph)); /* once after set-up, with step 0 */
   PetscCall(SPHPrepareStep_Private(sph));
   PetscCall(SPHComputeTimeStep(sph, &sph->dt));
   if (sph->time + sph->dt > sph->end_time) sph->dt = PetscMax(sph->end_time - sph->time, PETSC_SMALL * sph->dt);
@@ -263,13 +281,14 @@ PetscErrorCode SPHStep(SPH sph)
   sph->prepared = PETSC_FALSE;
   PetscCall(SPHCheckState(sph));
   PetscCall(SPHProbeRecord_Private(sph));
+  PetscCall(SPHMonitorCall(sph));
   PetscFunctionReturn(0);
 }
 
 static PetscErrorCode SPHAfterStep(SPH sph)
 {
   PetscFunctionBegin;
-  for (PetscInt i = 0; i < sph->nmon; i++) PetscCall((*sph->mon[i])(sph, sph->step, sph->time, sph->monctx[i]));
+  PetscCall(SPHMonitorCall(sph));
   if (sph->monitor_interval > 0 && (sph->step % sph->monitor_interval == 0 || sph->time >= sph->end_time)) PetscCall(SPHMonitorDefault_Private(sph));
   if (sph->output_interval > 0 && sph->time >= sph->next_output * (1 - 1e-12)) {
     PetscCall(SPHWriteOutput(sph));
@@ -293,10 +312,11 @@ PetscErrorCode SPHSolve(SPH sph)
   PetscValidHeaderSpecific(sph, SPH_CLASSID, 1);
   if (!sph->setupcalled) PetscCall(SPHSetUp(sph));
   PetscCall(PetscTime(&sph->wall_start));
+  if (sph->output_interval > 0 || sph->checkpoint_interval > 0) PetscCall(SPHOutputCleanStale_Private(sph));
   if (sph->step == 0 && !sph->restart_file[0]) {
     PetscCall(SPHAfterStep(sph));
   }
-  while (sph->time < sph->end_time * (1 - 1e-12) && sph->step < sph->max_steps) {
+  while (!SPHEndReached(sph) && sph->step < sph->max_steps) {
     PetscCall(SPHStep(sph));
     PetscCall(SPHAfterStep(sph));
   }

@@ -95,6 +95,7 @@ PetscErrorCode SPHCreate(MPI_Comm comm, SPH *out)
   sph->unit_derived        = MPI_DATATYPE_NULL;
   sph->unit_grad           = MPI_DATATYPE_NULL;
   sph->options_strict      = PETSC_TRUE;
+  sph->monitored_step      = -1;
   PetscCall(PetscStrcpy(sph->kernel_type, "cubic"));
   PetscCall(PetscStrcpy(sph->output_dir, "output"));
   *out = sph;

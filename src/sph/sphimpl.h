@@ -192,6 +192,8 @@ struct _p_SPH {
   PetscInt64 rhs_calls;
 
   PetscBool options_strict;    /* -sph_options_strict: SPHSetUp refuses options nothing read */
+  PetscBool outdir_cleaned;    /* the stale temporary files of the output directory are removed */
+  PetscInt  monitored_step;    /* the last step the monitors were called for (-1: none) */
 
   /* monitors */
   PetscInt      nmon;
