@@ -166,6 +166,11 @@ PETSC_EXTERN PetscErrorCode SPHWriteSummary(SPH, const char[]);
    with SPHOptionsRegister("-app_*"). SPHOptionsCheckUnused(comm) is the check itself (collective:
    every rank raises the same error). */
 PETSC_EXTERN PetscErrorCode SPHOptionsRegister(const char[]);
+/* SPHOptionsInsertCase(comm, file, argc, argv): insert a YAML case file (sph: {end_time: 1} is
+   -sph_end_time 1) into the options database under the command line argc/argv (its options keep
+   their values; argc 0: none). A file that cannot be read, does not parse or holds no option is an
+   error naming it. gsph's -options_file_yaml. */
+PETSC_EXTERN PetscErrorCode SPHOptionsInsertCase(MPI_Comm, const char[], int, char **);
 PETSC_EXTERN PetscErrorCode SPHOptionsCheckUnused(MPI_Comm);
 
 /* A one-line error handler for drivers: prints "gsph: error: <message>" once per error. */

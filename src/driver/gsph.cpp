@@ -56,81 +56,29 @@ static PetscErrorCode FindDefaultCase(char path[], size_t len, PetscBool *found)
   PetscFunctionReturn(0);
 }
 
-/* The option names of the command line (PETSc's rule: a valid key, then its value unless the next
-   argument is a key), and of any -options_file it names: what a case file must not override. */
-static PetscErrorCode CommandLineNames(int argc, char **argv, std::set<std::string> &names)
+static PetscErrorCode Solve(SPH sph, PetscBool help, PetscBool view)
 {
   PetscFunctionBeginUser;
-  for (int i = 1; i < argc; i++) {
-    PetscBool key, next = PETSC_FALSE;
-    PetscCall(PetscOptionsValidKey(argv[i], &key));
-    if (!key) continue;
-    std::string name = argv[i];
-    if (name.size() > 1 && name[1] == '-') name.erase(0, 1);
-    for (char &c : name) c = (char)tolower((unsigned char)c);
-    if (i + 1 < argc) PetscCall(PetscOptionsValidKey(argv[i + 1], &next));
-    if (name == "-options_file" && i + 1 < argc && !next) {
-      PetscOptions o;
-      PetscInt     nl;
-      char       **ln, **lv;
-      PetscCall(PetscOptionsCreate(&o));
-      PetscCall(PetscOptionsInsertFile(PETSC_COMM_WORLD, o, argv[i + 1], PETSC_FALSE));
-      PetscCall(PetscOptionsLeftGet(o, &nl, &ln, &lv));
-      for (PetscInt k = 0; k < nl; k++) names.insert(std::string("-") + ln[k]);
-      PetscCall(PetscOptionsLeftRestore(o, &nl, &ln, &lv));
-      PetscCall(PetscOptionsDestroy(&o));
-    }
-    names.insert(name);
+  PetscCall(SPHSetFromOptions(sph));
+  if (!help) {
+    PetscCall(SPHSetUp(sph));
+    if (view) PetscCall(SPHView(sph, NULL));
+    PetscCall(SPHSolve(sph));
   }
-  PetscFunctionReturn(0);
-}
-
-/* Insert a YAML case file under the options of the command line: each option of the file is set
-   unless the command line gives it (the command line wins, as with PETSc's own -options_file_yaml).
-   The file is parsed into an options database of its own first, so that a file that does not parse
-   or holds no option is an error naming it, and no argument is ever re-split at its spaces. */
-static PetscErrorCode InsertCase(const char file[], const std::set<std::string> &cmdline)
-{
-  PetscErrorCode ierr;
-  PetscOptions   o;
-  PetscInt       n;
-  char         **names, **values;
-
-  PetscFunctionBeginUser;
-  PetscCheck(file[0], PETSC_COMM_WORLD, PETSC_ERR_FILE_OPEN, "-options_file_yaml: empty file name");
-  PetscCheck(access(file, R_OK) == 0, PETSC_COMM_WORLD, PETSC_ERR_FILE_OPEN, "-options_file_yaml %s: cannot read the file", file);
-  PetscCall(PetscOptionsCreate(&o));
-  PetscCall(PetscPushErrorHandler(PetscReturnErrorHandler, NULL));
-  ierr = PetscOptionsInsertFileYAML(PETSC_COMM_WORLD, o, file, PETSC_TRUE);
-  PetscCall(PetscPopErrorHandler());
-  if (ierr) PetscCall(PetscOptionsDestroy(&o));
-  PetscCheck(!ierr, PETSC_COMM_WORLD, PETSC_ERR_FILE_READ, "-options_file_yaml %s: not a valid YAML options file (PETSc's YAML parser rejected it)", file);
-  PetscCall(PetscOptionsLeftGet(o, &n, &names, &values));
-  const PetscInt count = n;
-  for (PetscInt i = 0; i < n; i++) {
-    std::string name = std::string("-") + names[i];
-    for (char &c : name) c = (char)tolower((unsigned char)c);
-    if (!cmdline.count(name)) PetscCall(PetscOptionsSetValue(NULL, (std::string("-") + names[i]).c_str(), values[i]));
-  }
-  PetscCall(PetscOptionsLeftRestore(o, &n, &names, &values));
-  PetscCall(PetscOptionsDestroy(&o));
-  PetscCheck(count > 0, PETSC_COMM_WORLD, PETSC_ERR_FILE_UNEXPECTED, "-options_file_yaml %s: the file holds no options (an empty case)", file);
   PetscFunctionReturn(0);
 }
 
 static PetscErrorCode Run(int argc, char **argv, const std::vector<std::string> &yaml, PetscBool yaml_missing)
 {
+  PetscErrorCode ierr;
   SPH       sph;
   PetscBool hasbodies, help = PETSC_FALSE, view = PETSC_FALSE;
 
-  std::set<std::string> cmdline;
-
   PetscFunctionBeginUser;
   PetscCheck(!yaml_missing, PETSC_COMM_WORLD, PETSC_ERR_ARG_WRONG, "-options_file_yaml needs a file name (the case file)");
-  PetscCall(CommandLineNames(argc, argv, cmdline));
   std::string lastcase;
   for (const std::string &f : yaml) {
-    PetscCall(InsertCase(f.c_str(), cmdline));
+    PetscCall(SPHOptionsInsertCase(PETSC_COMM_WORLD, f.c_str(), argc, argv));
     lastcase = f;
   }
   PetscCall(PetscOptionsHasName(NULL, NULL, "-sph_bodies", &hasbodies));
@@ -140,7 +88,7 @@ static PetscErrorCode Run(int argc, char **argv, const std::vector<std::string> 
     PetscCall(FindDefaultCase(file, sizeof(file), &found));
     PetscCheck(found, PETSC_COMM_WORLD, PETSC_ERR_FILE_OPEN, "no case given (-options_file_yaml FILE) and the default case examples/aluminium_bars2d.yaml was not found (set GSPH_EXAMPLES_DIR)");
     PetscCall(PetscPrintf(PETSC_COMM_WORLD, "gsph: no case given, running the default case %s\n", file));
-    PetscCall(InsertCase(file, cmdline));
+    PetscCall(SPHOptionsInsertCase(PETSC_COMM_WORLD, file, argc, argv));
     lastcase = file;
   }
   if (!lastcase.empty()) {
@@ -160,11 +108,13 @@ static PetscErrorCode Run(int argc, char **argv, const std::vector<std::string> 
   PetscCall(SPHOptionsRegister("-sph_view"));
   PetscCall(SPHOptionsRegister("-gsph_traceback"));
   PetscCall(SPHCreate(PETSC_COMM_WORLD, &sph));
-  PetscCall(SPHSetFromOptions(sph));
-  if (!help) {
-    PetscCall(SPHSetUp(sph));
-    if (view) PetscCall(SPHView(sph, NULL));
-    PetscCall(SPHSolve(sph));
+  ierr = Solve(sph, help, view);
+  if (ierr) {
+    /* the error is reported (one line); free what was made without a second report */
+    PetscCall(PetscPushErrorHandler(PetscReturnErrorHandler, NULL));
+    (void)SPHDestroy(&sph);
+    PetscCall(PetscPopErrorHandler());
+    return ierr;
   }
   PetscCall(SPHDestroy(&sph));
   PetscFunctionReturn(0);

@@ -26,6 +26,7 @@
 #include <cstring>
 #include <set>
 #include <string>
+#include <unistd.h>
 #include <vector>
 
 namespace {
@@ -435,3 +436,69 @@ PetscErrorCode SPHOptionsSetFromOptions_Private(SPH sph)
   PetscOptionsEnd();
   PetscFunctionReturn(0);
 }
+
+/* ---------------------------------------------------------------------------------------------- */
+/* The option names of the command line (PETSc's rule: a valid key, then its value unless the next
+   argument is a key), and of any -options_file it names: what a case file must not override. */
+static PetscErrorCode CommandLineNames(MPI_Comm comm, int argc, char **argv, std::set<std::string> &names)
+{
+  PetscFunctionBegin;
+  for (int i = 1; i < argc; i++) {
+    PetscBool key, next = PETSC_FALSE;
+    PetscCall(PetscOptionsValidKey(argv[i], &key));
+    if (!key) continue;
+    std::string name = argv[i];
+    if (name.size() > 1 && name[1] == '-') name.erase(0, 1);
+    for (char &c : name) c = (char)tolower((unsigned char)c);
+    if (i + 1 < argc) PetscCall(PetscOptionsValidKey(argv[i + 1], &next));
+    if (name == "-options_file" && i + 1 < argc && !next) {
+      PetscOptions o;
+      PetscInt     nl;
+      char       **ln, **lv;
+      PetscCall(PetscOptionsCreate(&o));
+      PetscCall(PetscOptionsInsertFile(comm, o, argv[i + 1], PETSC_FALSE));
+      PetscCall(PetscOptionsLeftGet(o, &nl, &ln, &lv));
+      for (PetscInt k = 0; k < nl; k++) names.insert(std::string("-") + ln[k]);
+      PetscCall(PetscOptionsLeftRestore(o, &nl, &ln, &lv));
+      PetscCall(PetscOptionsDestroy(&o));
+    }
+    names.insert(name);
+  }
+  PetscFunctionReturn(0);
+}
+
+/* Insert a YAML case file under the options of the command line: each option of the file is set
+   unless the command line gives it (the command line wins, as with PETSc's own -options_file_yaml).
+   The file is parsed into an options database of its own first, so that a file that does not parse
+   or holds no option is an error naming it, and no argument is ever re-split at its spaces. */
+PetscErrorCode SPHOptionsInsertCase(MPI_Comm comm, const char file[], int argc, char **argv)
+{
+  PetscErrorCode ierr;
+  std::set<std::string> cmdline;
+  PetscOptions   o;
+  PetscInt       n;
+  char         **names, **values;
+
+  PetscFunctionBegin;
+  PetscCall(CommandLineNames(comm, argc, argv, cmdline));
+  PetscCheck(file[0], comm, PETSC_ERR_FILE_OPEN, "-options_file_yaml: empty file name");
+  PetscCheck(access(file, R_OK) == 0, comm, PETSC_ERR_FILE_OPEN, "-options_file_yaml %s: cannot read the file", file);
+  PetscCall(PetscOptionsCreate(&o));
+  PetscCall(PetscPushErrorHandler(PetscReturnErrorHandler, NULL));
+  ierr = PetscOptionsInsertFileYAML(comm, o, file, PETSC_TRUE);
+  PetscCall(PetscPopErrorHandler());
+  if (ierr) PetscCall(PetscOptionsDestroy(&o));
+  PetscCheck(!ierr, comm, PETSC_ERR_FILE_READ, "-options_file_yaml %s: not a valid YAML options file (PETSc's YAML parser rejected it)", file);
+  PetscCall(PetscOptionsLeftGet(o, &n, &names, &values));
+  const PetscInt count = n;
+  for (PetscInt i = 0; i < n; i++) {
+    std::string name = std::string("-") + names[i];
+    for (char &c : name) c = (char)tolower((unsigned char)c);
+    if (!cmdline.count(name)) PetscCall(PetscOptionsSetValue(NULL, (std::string("-") + names[i]).c_str(), values[i]));
+  }
+  PetscCall(PetscOptionsLeftRestore(o, &n, &names, &values));
+  PetscCall(PetscOptionsDestroy(&o));
+  PetscCheck(count > 0, comm, PETSC_ERR_FILE_UNEXPECTED, "-options_file_yaml %s: the file holds no options (an empty case)", file);
+  PetscFunctionReturn(0);
+}
+
