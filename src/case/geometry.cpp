@@ -141,6 +141,7 @@ PetscErrorCode SPHBodyReadGeometry_Private(SPH sph, SPHBody *b, PetscBool isbody
     PetscCall(RealArray(sph, b, PetscOptionsObject, "vertices", "Polygon vertices in the plane of the two other axes, in increasing order (x,z for an extrusion along y) [m]", verts, -6, PETSC_TRUE));
     PetscCall(PetscOptionsEList("-extrusion_axis", "Axis of the extrusion: x, y or z", "None", axes, 3, axes[axis], &axis, NULL));
     PetscCall(RealArray(sph, b, PetscOptionsObject, "extrusion_range", "Extent lo,hi of the extrusion along its axis [m] (required)", range, 2, PETSC_TRUE));
+    PetscCheck(range[0] < range[1], comm, PETSC_ERR_ARG_OUTOFRANGE, "body %s: -%sextrusion_range %g,%g: the lower end is not below the upper", b->name, b->prefix, (double)range[0], (double)range[1]);
     break;
   case SPH_SHAPE_PROFILE:
     PetscCheck(dim == 2, comm, PETSC_ERR_ARG_WRONG, "body %s: -%sshape profile is 2D (in 3D use -%sshape heightmap or extrusion)", b->name, b->prefix, b->prefix);

@@ -180,9 +180,10 @@ PetscErrorCode SPHOptionsEList_Private(PetscOptionItems *obj, const char opt[], 
   SPHOptionsKnown_Private(obj->prefix, opt);
   PetscCall(Raw(obj, opt, raw, &given));
   if (given) {
-    /* checked here: PETSc 3.18's own error path (PetscOptionsGetEList) writes past its buffer */
+    /* checked here: PETSc 3.18's own error path (PetscOptionsGetEList) writes past its buffer; and
+       PetscEListFind takes an empty value for the first choice */
     PetscCall(PetscEListFind(ntext, list, raw.c_str(), &k, &found));
-    if (!found) {
+    if (!found || raw.empty()) {
       std::string choices;
       for (PetscInt i = 0; i < ntext; i++) choices += std::string(i ? ", " : "") + list[i];
       SETERRQ(obj->comm, PETSC_ERR_ARG_UNKNOWN_TYPE, "%s %s is not one of %s", FullName(obj, opt).c_str(), raw.empty() ? "(no value)" : raw.c_str(), choices.c_str());
@@ -381,23 +382,26 @@ PetscErrorCode SPHOptionsRegister(const char name[])
   PetscFunctionReturn(0);
 }
 
+static PetscErrorCode Explain(const std::vector<std::pair<std::string, std::string>> &, bool, std::string &);
+static PetscErrorCode Unused(std::vector<std::pair<std::string, std::string>> &);
+
 PetscErrorCode SPHOptionsCheckUnused(MPI_Comm comm)
 {
-  PetscInt    n;
-  char      **names, **values;
   std::vector<std::pair<std::string, std::string>> unknown;
 
   PetscFunctionBegin;
-  PetscCall(PetscOptionsLeftGet(NULL, &n, &names, &values));
-  for (PetscInt i = 0; i < n; i++) {
-    const std::string name = Lower(std::string("-") + names[i]);
-    bool              skip = Registered(name);
-    for (const char *f : kFinalizeOptions) skip = skip || name == std::string("-") + f;
-    if (!skip) unknown.emplace_back(std::string("-") + names[i], values[i] ? values[i] : "");
-  }
-  PetscCall(PetscOptionsLeftRestore(NULL, &n, &names, &values));
+  PetscCall(Unused(unknown));
   if (unknown.empty()) PetscFunctionReturn(0);
 
+  std::string msg;
+  PetscCall(Explain(unknown, false, msg));
+  SETERRQ(comm, PETSC_ERR_ARG_WRONG, "unknown option%s %s", unknown.size() > 1 ? "s" : "", msg.c_str());
+}
+
+/* The unknown options, each with the nearest known name (only those that have one, with close). */
+static PetscErrorCode Explain(const std::vector<std::pair<std::string, std::string>> &unknown, bool close, std::string &msg)
+{
+  PetscFunctionBegin;
   std::set<std::string> known = Known();
   for (const char *f : kFinalizeOptions) known.insert(std::string("-") + f);
   for (const char *f : kOtherPETScOptions) known.insert(std::string("-") + f);
@@ -406,7 +410,6 @@ PetscErrorCode SPHOptionsCheckUnused(MPI_Comm comm)
   PetscCall(CollectPETScNames(known));
   std::set<std::string> prefixes;
   for (const std::string &k : known) prefixes.insert(Prefix(k));
-  std::string msg;
   for (const auto &u : unknown) {
     const std::string lname = Lower(u.first);
     std::string       best;
@@ -418,14 +421,63 @@ PetscErrorCode SPHOptionsCheckUnused(MPI_Comm comm)
         best  = k;
       }
     }
+    const size_t tol = std::max<size_t>(2, (lname.size() - 1) / 5);
+    if (close && !(!best.empty() && dbest <= tol && !known.count(lname))) continue;
     msg += msg.empty() ? "" : "; ";
     msg += u.first + (u.second.empty() ? "" : " " + u.second);
-    const size_t tol = std::max<size_t>(2, (lname.size() - 1) / 5);
     if (!best.empty() && dbest <= tol) msg += " (did you mean " + best + "?)";
     else if (!Prefix(lname).empty() && !prefixes.count(Prefix(lname))) msg += " (no body, cutting shape or solver reads options with the prefix " + Prefix(lname) + ")";
     else if (!best.empty() && dbest <= 2 * tol) msg += " (nearest known option: " + best + ")";
   }
-  SETERRQ(comm, PETSC_ERR_ARG_WRONG, "unknown option%s %s", unknown.size() > 1 ? "s" : "", msg.c_str());
+  PetscFunctionReturn(0);
+}
+
+/* The options left unused so far, less PETSc's finalize-time ones and the registered ones. */
+static PetscErrorCode Unused(std::vector<std::pair<std::string, std::string>> &unknown)
+{
+  PetscInt n;
+  char   **names, **values;
+
+  PetscFunctionBegin;
+  unknown.clear();
+  PetscCall(PetscOptionsLeftGet(NULL, &n, &names, &values));
+  for (PetscInt i = 0; i < n; i++) {
+    const std::string name = Lower(std::string("-") + names[i]);
+    bool              skip = Registered(name);
+    for (const char *f : kFinalizeOptions) skip = skip || name == std::string("-") + f;
+    if (!skip) unknown.emplace_back(std::string("-") + names[i], values[i] ? values[i] : "");
+  }
+  PetscCall(PetscOptionsLeftRestore(NULL, &n, &names, &values));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SPHOptionsMisspelled_Private(const char error[], std::string &hint)
+{
+  std::vector<std::pair<std::string, std::string>> unknown;
+  const char                                      *m = strstr(error, "missing required option -");
+
+  PetscFunctionBegin;
+  hint.clear();
+  if (!m) PetscFunctionReturn(0);
+  /* the option the error asks for, and an unused option one slip away from it */
+  const char *b = m + strlen("missing required option ");
+  const char *e = b + 1;
+  while (*e && (std::isalnum((unsigned char)*e) || *e == '_')) e++;
+  const std::string want = Lower(std::string(b, e));
+  PetscCall(Unused(unknown));
+  for (const auto &u : unknown) {
+    const std::string lname = Lower(u.first);
+    if (Distance(lname, want) <= std::max<size_t>(2, (want.size() - 1) / 5)) hint += "; the unknown option " + u.first + (u.second.empty() ? "" : " " + u.second) + " may be meant";
+  }
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SPHOptionsKeepError_Private(MPI_Comm comm, int line, const char *fun, const char *file, PetscErrorCode n, PetscErrorType p, const char *mess, void *ctx)
+{
+  char *msg = (char *)ctx;
+  (void)comm; (void)line; (void)fun; (void)file;
+  if (p == PETSC_ERROR_INITIAL && !msg[0]) snprintf(msg, 1024, "%s", mess && mess[0] ? mess : "unknown error");
+  return n;
 }
 
 PetscErrorCode SPHOptionsSetFromOptions_Private(SPH sph)

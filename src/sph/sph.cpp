@@ -4,6 +4,7 @@
 #include <petscdmswarm.h>
 #include <cctype>
 #include <cstring>
+#include <string>
 
 PetscClassId  SPH_CLASSID;
 PetscLogEvent SPH_Neighbours, SPH_Rates, SPH_Halo, SPH_Migrate, SPH_Sort, SPH_Output, SPH_Checkpoint, SPH_Setup;
@@ -120,16 +121,23 @@ static PetscErrorCode SPHBodySetFromOptions(SPH sph, SPHBody *b, PetscReal dp_de
   PetscCall(SPHBodyReadGeometry_Private(sph, b, PETSC_TRUE));
   PetscOptionsBegin(comm, b->prefix, "Body", "SPH");
   PetscCall(PetscOptionsEList("-type", "What the body's particles are: fluid, wall or solid (soil, elastic)", "None", SPHBodyKinds, 3, SPHBodyKinds[kind], &kind, NULL));
-  PetscCall(PetscOptionsReal("-dp", "Particle spacing [m]", "None", b->dp, &b->dp, NULL));
-  PetscCall(PetscSNPrintf(opt, sizeof(opt), "-%sdp", b->prefix));
-  PetscCheck(b->dp > 0, comm, PETSC_ERR_ARG_OUTOFRANGE, "body %s: particle spacing %s (or -sph_dp) %g must be > 0", b->name, opt, (double)b->dp);
+  PetscCall(PetscOptionsReal("-dp", "Particle spacing [m]", "None", b->dp, &b->dp, &set));
+  /* the message names the option the value came from: the body's own, or the case's default */
+  PetscCall(PetscSNPrintf(opt, sizeof(opt), set ? "-%sdp" : "-sph_dp", b->prefix));
+  if (!set) {
+    PetscBool dflt;
+    PetscCall(PetscOptionsHasName(NULL, NULL, "-sph_dp", &dflt));
+    PetscCheck(dflt, comm, PETSC_ERR_ARG_WRONG, "body %s: no particle spacing: give -sph_dp or -%sdp (m)", b->name, b->prefix);
+  }
+  PetscCheck(b->dp > 0, comm, PETSC_ERR_ARG_OUTOFRANGE, "body %s: %s %g m must be > 0 (the particle spacing)", b->name, opt, (double)b->dp);
   {
     PetscReal ext = PETSC_MAX_REAL;
     for (PetscInt d = 0; d < sph->dim; d++) ext = PetscMin(ext, sph->domain_hi[d] - sph->domain_lo[d]);
-    PetscCheck(b->dp <= ext, comm, PETSC_ERR_ARG_OUTOFRANGE, "body %s: particle spacing %s (or -sph_dp) %g m is larger than the domain (its smallest extent is %g m)", b->name, opt, (double)b->dp, (double)ext);
+    PetscCheck(b->dp <= ext, comm, PETSC_ERR_ARG_OUTOFRANGE, "body %s: %s %g m is larger than the domain (its smallest extent is %g m)", b->name, opt, (double)b->dp, (double)ext);
   }
-  PetscCall(PetscOptionsReal("-h_factor", "Smoothing length over particle spacing h/dp [-]", "None", b->hfac, &b->hfac, NULL));
-  PetscCheck(b->hfac > 0 && b->hfac <= 10, comm, PETSC_ERR_ARG_OUTOFRANGE, "body %s: smoothing length factor -%sh_factor (or -sph_h_factor) %g is outside (0, 10]", b->name, b->prefix, (double)b->hfac);
+  PetscCall(PetscOptionsReal("-h_factor", "Smoothing length over particle spacing h/dp [-]", "None", b->hfac, &b->hfac, &set));
+  PetscCall(PetscSNPrintf(opt, sizeof(opt), set ? "-%sh_factor" : "-sph_h_factor", b->prefix));
+  PetscCheck(b->hfac > 0 && b->hfac <= 10, comm, PETSC_ERR_ARG_OUTOFRANGE, "body %s: %s %g is outside (0, 10] (the smoothing length over the spacing)", b->name, opt, (double)b->hfac);
   n = sph->dim;
   PetscCall(PetscOptionsRealArray("-velocity", "Initial (fluid) or prescribed (wall) velocity [m/s]", "None", b->velocity, &n, NULL));
   if (kind == SPH_BODY_SOLID) {
@@ -197,7 +205,29 @@ static PetscErrorCode SPHBodySetFromOptions(SPH sph, SPHBody *b, PetscReal dp_de
   PetscFunctionReturn(0);
 }
 
+static PetscErrorCode SPHSetFromOptions_Read(SPH);
+
+/* An error while reading the options (a required option missing, say) may come from a misspelled
+   one: the message then also names the unknown options that look like a known name. */
 PetscErrorCode SPHSetFromOptions(SPH sph)
+{
+  PetscErrorCode ierr;
+  char           msg[1024] = "";
+
+  PetscFunctionBegin;
+  PetscValidHeaderSpecific(sph, SPH_CLASSID, 1);
+  PetscCall(PetscPushErrorHandler(SPHOptionsKeepError_Private, msg));
+  ierr = SPHSetFromOptions_Read(sph);
+  PetscCall(PetscPopErrorHandler());
+  if (ierr) {
+    std::string hint;
+    PetscCall(SPHOptionsMisspelled_Private(msg, hint));
+    SETERRQ(PetscObjectComm((PetscObject)sph), ierr, "%s%s", msg, hint.c_str());
+  }
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode SPHSetFromOptions_Read(SPH sph)
 {
   MPI_Comm  comm = PetscObjectComm((PetscObject)sph);
   PetscInt  n, ntypes;
@@ -284,7 +314,7 @@ PetscErrorCode SPHSetFromOptions(SPH sph)
       PetscBool isvtk, ish5;
       PetscCall(PetscStrcmp(tok, "vtk", &isvtk));
       PetscCall(PetscStrcmp(tok, "hdf5", &ish5));
-      PetscCheck(isvtk || ish5, comm, PETSC_ERR_ARG_UNKNOWN_TYPE, "-sph_output_format: %s is not an output format (vtk, hdf5)", tok);
+      PetscCheck(isvtk || ish5, comm, PETSC_ERR_ARG_UNKNOWN_TYPE, "-sph_output_format %s: %s is not an output format (vtk, hdf5)", formats, tok);
       if (isvtk) sph->output_vtk = PETSC_TRUE;
       if (ish5) sph->output_hdf5 = PETSC_TRUE;
     }
@@ -377,6 +407,7 @@ PetscErrorCode SPHSetFromOptions(SPH sph)
   PetscCall(TSSetRHSFunction(sph->ts, NULL, SPHRHSFunction_Private, sph));
   PetscCall(TSSetExactFinalTime(sph->ts, TS_EXACTFINALTIME_MATCHSTEP));
   PetscCall(TSSetMaxTime(sph->ts, PETSC_MAX_REAL));
+  PetscCall(SPHValidateTSType_Private(sph));
   PetscCall(TSSetFromOptions(sph->ts));
   PetscCall(SPHValidateOptions_Private(sph));
   PetscFunctionReturn(0);

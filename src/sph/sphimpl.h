@@ -236,6 +236,9 @@ PETSC_INTERN PetscErrorCode TSCreate_SPHVerlet(TS);                  /* sph/verl
 PETSC_INTERN PetscErrorCode TSSPHVerletInvalidate_Private(TS);
 PETSC_INTERN PetscErrorCode SPHPrepareStep_Private(SPH);             /* sph/solve.cpp */
 PETSC_INTERN PetscErrorCode SPHOptionsSetFromOptions_Private(SPH);   /* sph/options.cpp */
+PETSC_INTERN PetscErrorCode SPHOptionsKeepError_Private(MPI_Comm, int, const char *, const char *, PetscErrorCode, PetscErrorType, const char *, void *);
+PETSC_INTERN PetscErrorCode SPHOptionsMisspelled_Private(const char[], std::string &);
+PETSC_INTERN PetscErrorCode SPHValidateTSType_Private(SPH);
 PETSC_INTERN PetscErrorCode SPHValidateOptions_Private(SPH);         /* sph/validate.cpp */
 PETSC_INTERN PetscErrorCode SPHValidateSetUp_Private(SPH);
 PETSC_INTERN PetscErrorCode SPHProbeSetUp_Private(SPH);              /* diagnostics/probe.cpp */

@@ -83,6 +83,8 @@ PetscErrorCode SPHValidateOptions_Private(SPH sph)
   PetscCheck(sph->output_dir[0], comm, PETSC_ERR_ARG_WRONG, "-sph_output_dir is empty: give a directory (default: output)");
   PetscCall(PetscOptionsGetString(NULL, NULL, "-sph_restart", buf, sizeof(buf), &set));
   PetscCheck(!set || buf[0], comm, PETSC_ERR_ARG_WRONG, "-sph_restart is empty: give the checkpoint file to continue from");
+  PetscCall(PetscOptionsGetString(NULL, NULL, "-sph_output_format", buf, sizeof(buf), &set));
+  PetscCheck(!set || buf[0], comm, PETSC_ERR_ARG_WRONG, "-sph_output_format is empty: give vtk, hdf5 or vtk,hdf5");
   PetscCall(PetscOptionsGetString(NULL, NULL, "-sph_summary", buf, sizeof(buf), &set));
   PetscCheck(!set || buf[0], comm, PETSC_ERR_ARG_WRONG, "-sph_summary is empty: give the file of the JSON summary");
 
@@ -115,6 +117,23 @@ PetscErrorCode SPHValidateOptions_Private(SPH sph)
     }
     PetscCheck(ok, comm, PETSC_ERR_ARG_WRONG, "-ts_type %s is not an explicit integrator GSPH can step with: sphverlet (default), rk, ssp or euler", type);
   }
+  PetscFunctionReturn(0);
+}
+
+/* -ts_type before TSSetFromOptions reads it (PETSc's message would not name the option). */
+PetscErrorCode SPHValidateTSType_Private(SPH sph)
+{
+  char        type[256];
+  const char *prefix;
+  PetscBool   set;
+  PetscErrorCode (*create)(TS) = NULL;
+
+  PetscFunctionBegin;
+  PetscCall(TSGetOptionsPrefix(sph->ts, &prefix));
+  PetscCall(PetscOptionsGetString(NULL, prefix, "-ts_type", type, sizeof(type), &set));
+  if (!set) PetscFunctionReturn(0);
+  PetscCall(PetscFunctionListFind(TSList, type, &create));
+  PetscCheck(type[0] && create, PetscObjectComm((PetscObject)sph), PETSC_ERR_ARG_UNKNOWN_TYPE, "-%sts_type %s is not a PETSc TS type (GSPH steps with sphverlet, the default, rk, ssp or euler)", prefix ? prefix : "", type[0] ? type : "(no value)");
   PetscFunctionReturn(0);
 }
 

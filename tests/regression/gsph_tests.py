@@ -545,132 +545,63 @@ def test_output():
 
 
 def digest(d):
+    """A hash of a directory tree: every directory's and file's path and every file's bytes."""
     h = hashlib.sha256()
-    for root, _, files in sorted(os.walk(d)):
+    for root, dirs, files in sorted(os.walk(d)):
+        h.update(os.path.relpath(root, d).encode() + b"/\0" + "\0".join(sorted(dirs)).encode())
         for f in sorted(files):
             with open(os.path.join(root, f), "rb") as fp:
-                h.update(f.encode() + fp.read())
+                h.update(f.encode() + b"\0" + fp.read())
     return h.hexdigest()
 
 
+def error_lines(p, ranks):
+    """The stderr lines of a failed run, less mpiexec's own notice of a rank's exit status (the
+    blocks between its lines of dashes)."""
+    lines, inside = [], False
+    for l in p.stderr.splitlines():
+        if ranks > 1 and l.startswith("-----"):
+            inside = not inside
+            continue
+        if l.strip() and not inside:
+            lines.append(l)
+    return lines
+
+
 def test_bad_input():
-    """Each bad input: exit status non-zero, one line naming the option and value, output intact."""
+    """The catalogue of bad inputs (tests/regression/bad_inputs.py: options, case files, geometry,
+    restart files), each pointed at an existing output directory: exit status 1, exactly one line
+    "gsph: error: ..." naming the option or the file, and the directory byte for byte unchanged (no
+    file changed, added or removed). Then a blow-up during a run: the error names the particle and
+    the step, the checkpoint already there is intact and the output written so far parses."""
+    sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+    import bad_inputs
     d = fresh("bad")
     run(case("dambreak2d.yaml") + ["-sph_dp", "0.0146", "-sph_max_steps", "4", "-sph_output_interval", "1e-9",
                                    "-sph_output_dir", d, "-sph_checkpoint_interval", "2"])
+    ds = fresh("bad_soil")
+    run(case("aluminium_bars2d.yaml") + ["-sph_dp", "0.01", "-sph_max_steps", "2", "-sph_output_interval", "0", "-sph_output_dir", ds, "-sph_checkpoint_interval", "2"])
+    d3 = fresh("bad_3d")
+    run(case("dambreak3d.yaml") + ["-sph_dp", "0.0146", "-sph_max_steps", "2", "-sph_output_interval", "0", "-sph_output_dir", d3, "-sph_checkpoint_interval", "2"])
+    ck = {"fluid": os.path.join(d, "checkpoint_00000004.h5"), "soil": os.path.join(ds, "checkpoint_00000002.h5"), "3d": os.path.join(d3, "checkpoint_00000002.h5")}
     before = digest(d)
-    bad_yaml = os.path.join(A.work, "bad.yaml")
-    with open(bad_yaml, "w") as fp:
-        fp.write("sph:\n  dim: 2\n  bodies: [water\n   end_time: : 1\n")
-    c = case("dambreak2d.yaml") + ["-sph_dp", "0.0146", "-sph_output_dir", d, "-sph_max_steps", "3"]
-    cases = [
-        (c + ["-sph_kernel_type", "bogus"], "bogus"),
-        (c + ["-sph_cfl", "1.5"], "-sph_cfl 1.5"),
-        (c + ["-sph_cfl", "0"], "-sph_cfl 0"),
-        (c + ["-water_density", "-5"], "-water_density -5"),
-        (c + ["-sph_h_factor", "0"], "h_factor 0"),
-        (c + ["-water_dp", "-0.01"], "-water_dp"),
-        (c + ["-water_upper", "0.146,0.9"], "outside the domain"),
-        (c + ["-sph_dim", "4"], "-sph_dim 4"),
-        (case("dambreak2d.yaml") + ["-sph_output_dir", d, "-water_sound_speed", "0"], "-water_sound_speed 0"),
-        (["-options_file_yaml", bad_yaml], "bad.yaml"),
-        (c + ["-sph_restart", os.path.join(A.work, "no_such_checkpoint.h5")], "no_such_checkpoint.h5"),
-        (c + ["-sph_output_format", "vtx"], "vtx"),
-        (c + ["-water_material", "honey"], "honey"),
-        (c + ["-tank_wall_slip", "sticky"], "sticky"),
-    ]
-    # soil (Drucker-Prager) parameters
-    a = case("aluminium_bars2d.yaml") + ["-sph_dp", "0.01", "-sph_output_dir", d, "-sph_max_steps", "3"]
-    cases += [
-        (a + ["-bars_friction_angle", "95"], "-bars_friction_angle 95"),
-        (a + ["-bars_friction_angle", "-1"], "-bars_friction_angle -1"),
-        (a + ["-bars_dilatancy_angle", "30"], "-bars_dilatancy_angle 30"),
-        (a + ["-bars_cohesion", "-5"], "-bars_cohesion -5"),
-        (a + ["-bars_poisson_ratio", "0.5"], "-bars_poisson_ratio 0.5"),
-        (a + ["-bars_bulk_modulus", "0"], "-bars_bulk_modulus 0"),
-        (a + ["-bars_youngs_modulus", "1e6"], "give exactly two"),
-        (a + ["-bars_material", "clay"], "clay"),
-        (a + ["-sph_probe", "0.1"], "-sph_probe has 1 values"),
-        (a + ["-bars_k0", "-1"], "-bars_k0 -1"),
-        (a + ["-sph_artificial_stress", "2"], "-sph_artificial_stress 2"),
-        (a + ["-sph_hourglass", "-0.5"], "-sph_hourglass -0.5"),
-        (a + ["-sph_failure_plastic_strain", "-0.1"], "-sph_failure_plastic_strain -0.1"),
-        (a + ["-bars_fixed", "-bars_velocity", "0.1,0"], "-bars_velocity[0] is 0.1"),
-        (a + ["-ts_type", "bogus_integrator"], "bogus_integrator"),
-    ]
-    for drop, want in [("  material: druckerprager\n", "without a material"), ("  cohesion: 0\n", "-bars_cohesion"),
-                       ("  friction_angle: 19.8\n", "-bars_friction_angle")]:
-        f = os.path.join(A.work, "soil_missing_%d.yaml" % len(cases))
-        with open(os.path.join(A.examples, "aluminium_bars2d.yaml")) as fp:
-            text = fp.read()
-        if drop not in text:
-            fail("test set-up: %r not in aluminium_bars2d.yaml" % drop)
-        with open(f, "w") as fp:
-            fp.write(text.replace(drop, ""))
-        cases.append((["-options_file_yaml", f, "-sph_dp", "0.01", "-sph_output_dir", d], want))
-    # geometry (the shapes of src/case/geometry.cpp, gsph::geom): bad polygons, STL files that are
-    # open, non-manifold, missing; shapes outside the domain; overlapping bodies; bad body lists
-    def stl(name, tris):
-        path = os.path.join(A.work, name)
-        with open(path, "w") as fp:
-            fp.write("solid t\n")
-            for t in tris:
-                fp.write("facet normal 0 0 0\nouter loop\n" + "".join("vertex %g %g %g\n" % v for v in t) + "endloop\nendfacet\n")
-            fp.write("endsolid t\n")
-        return path
-    def cube(o):
-        v = [(o[0] + (i & 1), o[1] + ((i >> 1) & 1), o[2] + ((i >> 2) & 1)) for i in range(8)]
-        quads = [(0, 2, 3, 1), (4, 5, 7, 6), (0, 1, 5, 4), (2, 6, 7, 3), (0, 4, 6, 2), (1, 3, 7, 5)]
-        return [(v[a], v[b], v[c]) for a, b, c, d in quads] + [(v[a], v[c], v[d]) for a, b, c, d in quads]
-    open_box = stl("open_box.stl", cube((0, 0, 0))[:-2])
-    nonmanifold = stl("nonmanifold.stl", cube((0, 0, 0)) + cube((1, 1, 0)))
-    sl = case("slope2d.yaml") + ["-sph_dp", "0.01", "-sph_output_dir", d, "-sph_max_steps", "3"]
-    pr = case("dambreak_pier3d.yaml") + ["-sph_dp", "0.0146", "-sph_output_dir", d, "-sph_max_steps", "3"]
-    em = case("embankment3d.yaml") + ["-sph_dp", "0.04", "-sph_output_dir", d, "-sph_max_steps", "3"]
-    cases += [
-        (sl + ["-soil_vertices", "0,0,0.8,0,0,0.2,0.8,0.2"], "of the polygon intersect at (0.4, 0.1)"),
-        (sl + ["-soil_vertices", "0,0,0.8,0"], "-soil_vertices has 4 values"),
-        (sl + ["-soil_vertices", "0,0,0.4,0,0.8,0"], "-soil_vertices: "),
-        (sl + ["-soil_vertices", "0,0,0.9,0,0.9,0.2"], "body soil lies outside the domain"),
-        (sl + ["-soil_shape", "extrusion"], "-soil_shape extrusion is 3D"),
-        (sl + ["-soil_shape", "sphere", "-soil_center", "0.4,0.1"], "-soil_shape sphere needs -soil_radius"),
-        (sl + ["-soil_subtract", "rock"], "-soil_subtract rock"),
-        (sl + ["-soil_subtract", "soil"], "-soil_subtract names the body itself"),
-        (sl + ["-soil_shape", "bogus_shape"], "bogus_shape"),
-        (pr + ["-pier_file", open_box, "-pier_scale", "0.05"], "the surface is not closed: 6 boundary edges"),
-        (pr + ["-pier_file", nonmanifold, "-pier_scale", "0.05"], "-pier_file: "),
-        (pr + ["-pier_file", os.path.join(A.work, "no_such.stl")], "-pier_file"),
-        (pr + ["-pier_translate", "0.64,0.15,0"], "body pier lies outside the domain"),
-        (pr + ["-pier_translate", "0.6,0.15,0"], "bodies tank and pier overlap"),
-        (pr + ["-pier_translate", "0.1,0.15,0"], "pier and water overlap"),
-        (pr + ["-pier_scale", "0"], "-pier_file: "),
-        (em + ["-soil_subtract", ""], "overlap: a particle of"),
-        (em + ["-ground_file", os.path.join(A.work, "no_such_ground.txt")], "-ground_file"),
-        (em + ["-soil_shape", "polygon"], "-soil_shape polygon is 2D"),
-        (em + ["-soil_extrusion_axis", "w"], "-soil_extrusion_axis"),
-        (c + ["-water_lower", "-0.01,0"], "bodies water and tank overlap"),
-        (c + ["-sph_bodies", "water,tank,water"], "lists the body water twice"),
-        (c + ["-sph_bodies", "tank"], "every body is a wall"),
-    ]
-    # a missing required parameter
-    nodens = os.path.join(A.work, "nodensity.yaml")
-    with open(os.path.join(A.examples, "dambreak2d.yaml")) as fp:
-        text = fp.read().replace("  density: 1000\n  sound_speed", "  sound_speed")
-    with open(nodens, "w") as fp:
-        fp.write(text)
-    cases.append((["-options_file_yaml", nodens, "-sph_output_dir", d], "-water_density"))
+    cases = bad_inputs.cases(A, d, ck, case)
     nfail = 0
-    for args, want in cases:
-        p = run(args, check=False)
-        err = p.stderr.strip().splitlines()
-        gline = [l for l in err if l.startswith("gsph: error") or "ERROR" in l]
-        ok = p.returncode != 0 and any(want in l for l in err) and len(gline) >= 1
-        one = len([l for l in err if l.startswith("gsph: error")]) == 1 or "PETSC ERROR" in p.stderr
-        print("%-4s exit %d  %s" % ("ok" if ok and one else "BAD", p.returncode, (gline[0] if gline else p.stderr.strip()[:200])))
-        if not (ok and one):
-            nfail += 1
-        if digest(d) != before:
-            fail("bad input %s changed the existing output directory" % " ".join(args[-2:]))
+    # two runs at a time (the machine's cores), the directory checked after each pair
+    from concurrent.futures import ThreadPoolExecutor
+    with ThreadPoolExecutor(max_workers=2) as pool:
+        for k in range(0, len(cases), 2):
+            batch = cases[k:k + 2]
+            results = list(pool.map(lambda c: run(c[0], ranks=c[2], check=False), batch))
+            for (args, want, ranks), p in zip(batch, results):
+                err = error_lines(p, ranks)
+                ok = p.returncode == 1 and len(err) == 1 and err[0].startswith("gsph: error: ") and want.lower() in err[0].lower()
+                print("%-4s exit %d %s %s" % ("ok" if ok else "BAD", p.returncode, "[%d ranks]" % ranks if ranks > 1 else "", err[0] if len(err) == 1 else " | ".join(err)[:600]))
+                if not ok:
+                    print("     expected one line with: %s\n     arguments: %s" % (want, " ".join(args)))
+                    nfail += 1
+            if digest(d) != before:
+                fail("bad input %s changed the existing output directory" % " / ".join(" ".join(c[0]) for c in batch))
     # A blow-up during the run (an absurd fixed time step): the error names the particle and the
     # step, the exit status is 1, the checkpoint already there is intact and the output written so
     # far is complete (every file parses).
@@ -682,7 +613,7 @@ def test_bad_input():
     p = run(case("dambreak2d.yaml") + ["-sph_dp", "0.0146", "-sph_output_dir", db, "-sph_output_interval", "1e-9", "-sph_dt", "0.01"], check=False)
     err = [l for l in p.stderr.splitlines() if l.startswith("gsph: error")]
     print("%-4s exit %d  %s" % ("ok" if p.returncode and err and "blow-up at step" in err[0] else "BAD", p.returncode, err[0] if err else p.stderr[:200]))
-    if not (p.returncode and len(err) == 1 and "blow-up at step" in err[0] and "particle id" in err[0]):
+    if not (p.returncode == 1 and len(err) == 1 and "blow-up at step" in err[0] and "particle id" in err[0] and "-sph_dt 0.01" in err[0]):
         nfail += 1
     with open(chk, "rb") as fp:
         if hashlib.sha256(fp.read()).hexdigest() != chk_before:
@@ -692,7 +623,7 @@ def test_bad_input():
         fail("output written before the blow-up is incomplete: " + q.stdout + q.stderr)
     if nfail:
         fail("%d bad inputs were not reported as required" % nfail)
-    print("%d bad inputs rejected with a message naming the option; existing output intact" % len(cases))
+    print("%d bad inputs rejected (exit 1, one line naming the option or the file); existing output intact" % len(cases))
 
 
 def test_examples():
