@@ -10,7 +10,7 @@ endif()
 set(GSPH_TEST_ARGS --gsph $<TARGET_FILE:gsph_driver> --post ${PROJECT_SOURCE_DIR}/tools/gsph-post
     --mpiexec ${MPIEXEC_EXECUTABLE} --examples ${PROJECT_SOURCE_DIR}/examples --data ${PROJECT_SOURCE_DIR}/tests/data
     --work ${PROJECT_BINARY_DIR}/tests/work)
-foreach(t dambreak2d hydrostatic collapse2d collapse2d_mohrcoulomb soil_collapse2d shapes soil_collapse_2d3d elastic_beam3d elastic_beam2d parallel_equivalence restart output bad_input examples ts_types default_case help)
+foreach(t dambreak2d hydrostatic collapse2d collapse2d_mohrcoulomb soil_collapse2d shapes soil_collapse_2d3d elastic_beam3d elastic_beam2d parallel_equivalence restart crash_safety output viewers malloc_dump bad_input examples ts_types default_case help)
   add_test(NAME regression_${t} COMMAND ${GSPH_PYTHON} ${PROJECT_SOURCE_DIR}/tests/regression/gsph_tests.py ${GSPH_TEST_ARGS} ${t})
   set_tests_properties(regression_${t} PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1" TIMEOUT 900)
 endforeach()

@@ -51,14 +51,13 @@ static std::string DirectoryOf(const char path[])
   return std::string(path, (size_t)(slash - path));
 }
 
-/* The file's data and its directory entry reach the disk before the rename (so the new name can
-   only ever point at complete data), and the directory after it (so the rename itself survives a
-   power loss). */
+/* The file's data reach the disk before the rename (so the new name can only ever point at complete
+   data), and the directory after it (so the rename itself survives a power loss, and before the
+   next commit: a file that names this one, .pvtu or .pvd, is never durable without it). */
 static int CommitOnRank(const char tmp[], const char final[])
 {
   const std::string dir = DirectoryOf(final);
   int               err = SyncPath(tmp, false);
-  if (!err) err = SyncPath(DirectoryOf(tmp).c_str(), true);
   if (!err && rename(tmp, final) != 0) err = errno ? errno : EIO;
   if (!err) err = SyncPath(dir.c_str(), true);
   return err;

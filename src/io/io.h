@@ -11,8 +11,8 @@
 
 #include "../sph/sphimpl.h"
 
-/* Rename the fully written file tmp onto final, with fsync of the file and its directory before
-   the rename and of the directory after it. With a communicator of more than one rank this is
+/* Rename the fully written file tmp onto final, with fsync of the file's data before the rename
+   and of the directory after it. With a communicator of more than one rank this is
    collective: a barrier (every rank has finished writing and closed the file), then rank 0 syncs
    and renames, and every rank returns the same error. */
 PETSC_INTERN PetscErrorCode SPHFileCommit_Private(MPI_Comm, const char[], const char[]);

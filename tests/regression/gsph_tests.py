@@ -515,6 +515,254 @@ def test_restart():
         print("%d rank(s): restart from step 80 equals the uninterrupted run at step 160 bit for bit (t = %.17g)" % (ranks, a[4]))
 
 
+def vtk_reader_errors(reader, path):
+    """Read path with a VTK XML reader; the errors VTK reports (it prints them, it does not raise)."""
+    errors = []
+    reader.AddObserver("ErrorEvent", lambda obj, ev: errors.append("VTK cannot read %s" % path))
+    reader.SetFileName(path)
+    reader.Update()
+    return errors, reader.GetOutput()
+
+
+def check_output_files(d):
+    """Every file a reader can see in an output directory (not the *.tmp ones) parses, and every
+    file an index names exists: particles.pvd and its .pvtu (VTK's reader, every piece), the .vtu
+    pieces (VTK's reader: their point count as declared), particles.xmf and its .h5 files (h5py:
+    every dataset read, npoints rows), the checkpoints (checksum trailer, h5py). A list of problems."""
+    import xml.etree.ElementTree as ET
+    sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+    import bad_inputs
+    from vtkmodules.vtkIOXML import vtkXMLPUnstructuredGridReader, vtkXMLUnstructuredGridReader
+    bad = []
+    for root, _, files in os.walk(d):
+        for f in files:
+            p = os.path.join(root, f)
+            if f.endswith(".tmp"):
+                continue
+            try:
+                if f.endswith(".pvd"):
+                    for ds in ET.parse(p).getroot().iter("DataSet"):
+                        if not os.path.exists(os.path.join(d, ds.get("file"))):
+                            bad.append("%s names %s, which does not exist" % (p, ds.get("file")))
+                elif f.endswith(".pvtu"):
+                    for pc in ET.parse(p).getroot().iter("Piece"):
+                        if not os.path.exists(os.path.join(d, pc.get("Source"))):
+                            bad.append("%s names %s, which does not exist" % (p, pc.get("Source")))
+                    errs, out = vtk_reader_errors(vtkXMLPUnstructuredGridReader(), p)
+                    bad += errs
+                    if out.GetPointData().GetArray("stress") is None:
+                        bad.append("%s: no stress array" % p)
+                elif f.endswith(".vtu"):
+                    with open(p, "rb") as fp:
+                        head = fp.read(400).decode("latin-1")
+                    n = int(head.split('NumberOfPoints="')[1].split('"')[0])
+                    errs, out = vtk_reader_errors(vtkXMLUnstructuredGridReader(), p)
+                    bad += errs
+                    if out.GetNumberOfPoints() != n or out.GetPointData().GetArray("density").GetNumberOfTuples() != n:
+                        bad.append("%s: %d points read, %d declared" % (p, out.GetNumberOfPoints(), n))
+                elif f.endswith(".xmf"):
+                    for item in ET.parse(p).getroot().iter("DataItem"):
+                        h5 = item.text.strip().split(":")[0]
+                        if not os.path.exists(os.path.join(d, h5)):
+                            bad.append("%s names %s, which does not exist" % (p, h5))
+                elif f.startswith("checkpoint_") and f.endswith(".h5"):
+                    with open(p, "rb") as fp:
+                        data = fp.read()
+                    import struct
+                    if data[-8:] != b"GSPHEND1" or struct.unpack("<QQ", data[-24:-8]) != (len(data) - 32, bad_inputs.trailer_hash(data[:-32])):
+                        bad.append("%s: the checksum trailer does not match" % p)
+                    with h5py.File(p, "r") as h:
+                        h["/particles/state"][...]
+                elif f.endswith(".h5"):
+                    with h5py.File(p, "r") as h:
+                        n = int(np.ravel(h.attrs["npoints"])[0])
+                        def visit(name, o):
+                            if isinstance(o, h5py.Dataset) and np.asarray(o).shape[0] != n:
+                                bad.append("%s: %s has %d rows, npoints is %d" % (p, name, o.shape[0], n))
+                        h.visititems(visit)
+            except Exception as e:  # a file that does not parse at all
+                bad.append("%s: %s" % (p, e))
+    return bad
+
+
+def test_crash_safety():
+    """Runs killed with SIGKILL at random moments (fixed seed), at 1 and 2 ranks, while they write
+    output every few steps and checkpoints: after every kill each file a reader can see parses and
+    every file an index names exists (check_output_files); the run restarted in the same directory
+    from its newest checkpoint (or from the start if it had none) ends bit for bit where an
+    uninterrupted run ends, and leaves no temporary file behind (the stale ones of the killed run
+    are removed)."""
+    import random
+    import signal
+    import time
+    rng = random.Random(14)
+    nsteps = 100
+    common = ["-sph_dp", "0.0146", "-sph_max_steps", str(nsteps), "-sph_end_time", "1", "-sph_output_interval", "0.002",
+              "-sph_checkpoint_interval", "15", "-sph_monitor", "0"]
+    kills = 0
+    for ranks, nkill in ((1, 10), (2, 5)):
+        ref = fresh("crash_ref%d" % ranks)
+        t0 = time.time()
+        run(case("dambreak2d.yaml") + common + ["-sph_output_dir", ref], ranks=ranks)
+        wall = time.time() - t0
+        a = state_by_id(last_h5(ref))
+        for k in range(nkill):
+            d = fresh("crash_%d_%d" % (ranks, k))
+            cmd = [A.gsph] + case("dambreak2d.yaml") + common + ["-sph_output_dir", d]
+            if ranks > 1:
+                cmd = [A.mpiexec, "--allow-run-as-root", "--oversubscribe", "--bind-to", "none", "-n", str(ranks)] + cmd
+            env = dict(os.environ, OMP_NUM_THREADS="1", OMPI_MCA_rmaps_base_oversubscribe="1")
+            delay = rng.uniform(0.15, 0.95) * wall  # a moment of the run (the kill lands wherever the run is)
+            p = subprocess.Popen(cmd, cwd=A.work, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
+            t0 = time.time()
+            while p.poll() is None and time.time() - t0 < delay:
+                time.sleep(0.01)
+            killed = p.poll() is None
+            if killed:
+                os.killpg(p.pid, signal.SIGKILL)
+                kills += 1
+            p.wait()
+            tmp = [f for _, _, fs in os.walk(d) for f in fs if f.endswith(".tmp")]
+            bad = check_output_files(d)
+            if bad:
+                fail("%d rank(s), kill %d after %.2f s: %s" % (ranks, k, delay, "; ".join(bad[:5])))
+            chks = sorted(f for f in os.listdir(d) if f.startswith("checkpoint_") and f.endswith(".h5")) if os.path.isdir(d) else []
+            chks = [f for f in chks if int(f[11:19]) < nsteps]
+            if killed and chks:
+                run(case("dambreak2d.yaml") + common + ["-sph_output_dir", d, "-sph_restart", os.path.join(d, chks[-1])], ranks=ranks)
+            elif killed:
+                run(case("dambreak2d.yaml") + common + ["-sph_output_dir", d], ranks=ranks)
+            b = state_by_id(last_h5(d))
+            for i, name in enumerate(["id", "position", "velocity", "density", "time"]):
+                if not np.array_equal(np.asarray(a[i]), np.asarray(b[i])):
+                    fail("%d rank(s), kill %d: after the restart from %s, %s differs from the uninterrupted run" % (ranks, k, chks[-1] if chks else "the start", name))
+            if not killed:
+                print("%d rank(s): not killed at %.2f s (the run had ended); its files parse and it ends where the uninterrupted run ends" % (ranks, delay))
+                continue
+            left = [f for _, _, fs in os.walk(d) for f in fs if f.endswith(".tmp")]
+            bad = check_output_files(d)
+            if left or bad:
+                fail("%d rank(s), kill %d: after the restart: temporary files %s, problems %s" % (ranks, k, left, bad[:5]))
+            print("%d rank(s): killed at %.2f s (%d temporary files left), every visible file parses; restarted from %s: bit for bit the uninterrupted run"
+                  % (ranks, delay, len(tmp), chks[-1] if chks else "the start"))
+    if kills < 8:
+        fail("only %d of the runs were killed before they ended" % kills)
+    print("%d runs killed; each one's files parse and its restart equals the uninterrupted run bit for bit" % kills)
+
+
+def test_viewers():
+    """Stress as the viewers read it, on the 2-rank output of a 2D and a 3D soil at rest under
+    gravity (the geostatic start: sigma_v = -rho g depth, sigma_h = K0 sigma_v with Jaky's K0):
+    - VTK: particles.pvd -> .pvtu -> .vtu read with VTK's own readers (python3-vtk9); the stress
+      array has 6 components named XX YY ZZ XY YZ XZ, its vertical component (YY in 2D, ZZ in 3D) is
+      -rho g depth and the horizontal ones K0 times it, and every value equals the HDF5 file's;
+    - XDMF, checked strictly against the HDF5 datasets (Debian's VTK has no XDMF reader): every
+      DataItem's dimensions and number type are those of its dataset, every attribute's type fits its
+      components (Scalar 1, Vector 3, Tensor 9; no Tensor6, whose expansion the XDMF readers do in
+      another order); the stress Tensor is the full symmetric matrix row by row, so its component 4
+      (yy) equals VTK's YY and its off-diagonal pairs are equal; times and positions agree."""
+    import xml.etree.ElementTree as ET
+    from vtkmodules.vtkIOXML import vtkXMLPUnstructuredGridReader
+    from vtkmodules.util.numpy_support import vtk_to_numpy
+    for name, dp, rho, phi, dim in (("aluminium_bars2d.yaml", 0.01, 2650.0, 19.8, 2), ("soil_collapse3d.yaml", 0.02, None, None, 3)):
+        d = fresh("viewers_%dd" % dim)
+        run(case(name) + ["-sph_dp", str(dp), "-sph_max_steps", "6", "-sph_output_interval", "1e-9", "-sph_output_dir", d, "-sph_monitor", "0"], ranks=2)
+        text = open(os.path.join(A.examples, name)).read()
+        if rho is None:  # the soil's density and friction angle from the case file
+            soil = text.split("\nsoil:")[1]
+            rho = float(soil.split("density:")[1].split()[0])
+            phi = float(soil.split("friction_angle:")[1].split()[0])
+        k0 = 1 - math.sin(math.radians(phi))
+        g = 9.81
+        pvd = ET.parse(os.path.join(d, "particles.pvd")).getroot()
+        sets = list(pvd.iter("DataSet"))
+        xmf = ET.parse(os.path.join(d, "particles.xmf")).getroot()
+        grids = [gr for gr in xmf.iter("Grid") if gr.get("GridType") == "Uniform"]
+        if len(grids) != len(sets) or len(sets) < 2:
+            fail("%s: %d XDMF grids, %d VTK steps" % (name, len(grids), len(sets)))
+        for step, (ds, gr) in enumerate(zip(sets, grids)):
+            errs, out = vtk_reader_errors(vtkXMLPUnstructuredGridReader(), os.path.join(d, ds.get("file")))
+            if errs:
+                fail("; ".join(errs))
+            pd = out.GetPointData()
+            st = pd.GetArray("stress")
+            if st is None or st.GetNumberOfComponents() != 6 or [st.GetComponentName(i) for i in range(6)] != ["XX", "YY", "ZZ", "XY", "YZ", "XZ"]:
+                fail("%s: the VTK stress array is not the named symmetric tensor XX YY ZZ XY YZ XZ" % name)
+            vid = vtk_to_numpy(pd.GetArray("id")).astype(np.int64)
+            vs = vtk_to_numpy(st)[np.argsort(vid)]
+            vx = vtk_to_numpy(out.GetPoints().GetData())[np.argsort(vid)]
+            vkind = vtk_to_numpy(pd.GetArray("kind"))[np.argsort(vid)]
+            h5 = os.path.join(d, "h5", "particles_%06d.h5" % step)
+            with h5py.File(h5, "r") as h:
+                N = int(np.ravel(h.attrs["npoints"])[0])
+                hid = np.asarray(h["/particle_fields/id"]).ravel().astype(np.int64)
+                o = np.argsort(hid)
+                hs, ht = np.asarray(h["/particle_fields/stress"])[o], np.asarray(h["/particle_fields/stress_tensor"])[o]
+                hx = np.asarray(h["/particles/position"])[o]
+                if abs(float(np.ravel(h.attrs["time"])[0]) - float(ds.get("timestep"))) > 1e-15 or abs(float(gr.find("Time").get("Value")) - float(ds.get("timestep"))) > 1e-15:
+                    fail("%s step %d: the times of the pvd, the xmf and the h5 differ" % (name, step))
+                # the XDMF, strictly against the datasets
+                if int(gr.find("Topology").get("NumberOfElements")) != N or len(vid) != N:
+                    fail("%s step %d: the XDMF topology has %s elements, the h5 file %d points, VTK %d" % (name, step, gr.find("Topology").get("NumberOfElements"), N, len(vid)))
+                for item in gr.iter("DataItem"):
+                    f, dset = item.text.strip().split(":")
+                    if os.path.join(d, f) != h5:
+                        fail("%s step %d: a DataItem names %s" % (name, step, f))
+                    shape = tuple(int(v) for v in item.get("Dimensions").split())
+                    data = h[dset]
+                    kind = {"Float": "f", "Int": "i"}[item.get("NumberType")]
+                    if tuple(data.shape) != shape and not (len(shape) == 1 and data.shape == (shape[0], 1)) or data.dtype.kind != kind or data.dtype.itemsize != int(item.get("Precision")):
+                        fail("%s step %d: DataItem %s is %s %s%s, the dataset %s %s" % (name, step, dset, shape, kind, item.get("Precision"), data.shape, data.dtype))
+                for at in gr.iter("Attribute"):
+                    shape = tuple(int(v) for v in at.find("DataItem").get("Dimensions").split())
+                    nc = shape[1] if len(shape) > 1 else 1
+                    if {"Scalar": 1, "Vector": 3, "Tensor": 9}.get(at.get("AttributeType"), -1) != nc:
+                        fail("%s: XDMF attribute %s is %s with %d components" % (name, at.get("Name"), at.get("AttributeType"), nc))
+                sat = [at for at in gr.iter("Attribute") if at.get("Name") == "stress"][0]
+                if sat.get("AttributeType") != "Tensor" or not sat.find("DataItem").text.strip().endswith("/particle_fields/stress_tensor"):
+                    fail("%s: the XDMF stress is not the full Tensor" % name)
+            if not (np.array_equal(vs, hs) and np.array_equal(vx, hx)):
+                fail("%s step %d: VTK's stress or positions differ from the HDF5 file's" % (name, step))
+            for c9, c6 in ((0, 0), (4, 1), (8, 2), (1, 3), (3, 3), (5, 4), (7, 4), (2, 5), (6, 5)):
+                if not np.array_equal(ht[:, c9], vs[:, c6]):
+                    fail("%s step %d: XDMF tensor component %d is not VTK's %s" % (name, step, c9, ["XX", "YY", "ZZ", "XY", "YZ", "XZ"][c6]))
+            if step == 0:
+                soil = vkind == 2
+                v, hcomp = (1, 0) if dim == 2 else (2, 0)
+                top = vx[soil, v].max() + dp / 2
+                sv = -rho * g * (top - vx[soil, v])
+                ev = np.max(np.abs(vs[soil, v] - sv)) / (rho * g * top)
+                eh = np.max(np.abs(vs[soil, hcomp] - k0 * sv)) / (rho * g * top)
+                print("%s: geostatic start, max error of the vertical stress (%s) %.1e and of the horizontal (XX) %.1e of rho g H" % (name, ["XX", "YY", "ZZ"][v], ev, eh))
+                if ev > 1e-9 or eh > 1e-9:
+                    fail("%s: the VTK stress components are not in the order XX YY ZZ XY YZ XZ (vertical %s, horizontal XX)" % (name, ["XX", "YY", "ZZ"][v]))
+        print("%s: %d steps, 2 ranks: VTK (pvd, pvtu, vtu) and XDMF (strictly against the h5 datasets) give the same stress, XY max %.3g Pa"
+              % (name, len(sets), float(np.max(np.abs(vs[:, 3])))))
+
+
+def test_malloc_dump():
+    """PETSc's -malloc_dump (with -malloc_debug, which traces PetscMalloc) lists nothing at exit:
+    fluid with output and checkpoints at 1 and 2 ranks, a restart, soils (Drucker-Prager,
+    Mohr-Coulomb), shapes read from STL and height-map files, and runs refused at set-up."""
+    d = fresh("malloc")
+    m = ["-malloc_debug", "-malloc_dump"]
+    runs = [(case("dambreak2d.yaml") + ["-sph_dp", "0.0146", "-sph_max_steps", "10", "-sph_output_interval", "1e-9", "-sph_checkpoint_interval", "5", "-sph_output_dir", d, "-sph_summary", os.path.join(d, "s.json")], 1),
+            (case("dambreak2d.yaml") + ["-sph_dp", "0.0146", "-sph_max_steps", "10", "-sph_output_interval", "1e-9", "-sph_checkpoint_interval", "5", "-sph_output_dir", d + "2"], 2),
+            (case("dambreak2d.yaml") + ["-sph_dp", "0.0146", "-sph_max_steps", "12", "-sph_output_interval", "1e-9", "-sph_output_dir", d, "-sph_restart", os.path.join(d, "checkpoint_00000010.h5")], 1),
+            (case("aluminium_bars2d.yaml") + ["-sph_dp", "0.01", "-sph_max_steps", "5", "-sph_output_interval", "1e-9", "-sph_output_dir", d + "_bars", "-sph_probe", "0.1,0.05", "-sph_summary", os.path.join(d, "b.json")], 1),
+            (case("slope2d.yaml") + ["-sph_dp", "0.01", "-sph_max_steps", "3", "-sph_output_interval", "0"], 1),
+            (case("dambreak_pier3d.yaml") + ["-sph_dp", "0.0146", "-sph_max_steps", "2", "-sph_output_interval", "0"], 1),
+            (case("embankment3d.yaml") + ["-sph_dp", "0.04", "-sph_max_steps", "2", "-sph_output_interval", "0"], 1)]
+    refused = [(case("dambreak2d.yaml") + ["-sph_end_tme", "1"], 1), (case("dambreak2d.yaml") + ["-sph_restart", os.path.join(A.work, "no_such.h5")], 1),
+               (case("aluminium_bars2d.yaml") + ["-bars_friction_angle", "95"], 1)]
+    for args, ranks in runs + refused:
+        p = run(args + m, ranks=ranks, check=(args, ranks) in runs)
+        leaks = [l for l in p.stderr.splitlines() if "bytes" in l and "()" in l]
+        print("%-48s %d rank(s): exit %d, %d unfreed blocks" % (" ".join(args[1:2] + args[2:4]), ranks, p.returncode, len(leaks)))
+        if leaks:
+            fail("-malloc_dump lists unfreed memory: " + "; ".join(leaks[:5]))
+
+
 def test_output():
     """VTK and HDF5/XDMF series parse and hold N values per field; 2 ranks write one piece each."""
     d = fresh("output")
