@@ -9,6 +9,21 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 option(GSPH_BUILD_TESTS "Build the test suite" ON)
 option(GSPH_NATIVE "Compile for the build machine's CPU (-march=native)" OFF)
+# A sanitizer build (tools/gsph-build test makes one with clang in build-asan): AddressSanitizer and
+# UndefinedBehaviorSanitizer on every target, every undefined-behaviour report fatal; its test suite
+# is the unit tests, a short MPI regression and, with GSPH_FUZZ (clang's libFuzzer), the fuzz targets.
+option(GSPH_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(GSPH_FUZZ "Build the libFuzzer targets of the file readers (clang; with GSPH_SANITIZE)" OFF)
+if(GSPH_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(GSPH_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "GSPH_FUZZ needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link) # coverage of the library's code guides the fuzzers
+endif()
 
 include(GNUInstallDirs)
 find_package(MPI REQUIRED COMPONENTS C CXX)

@@ -1,5 +1,11 @@
 # tests added below
+if(GSPH_SANITIZE)
+  set(GSPH_SANITIZER_ENV "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1" "UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1")
+endif()
 add_subdirectory(unit)
+if(GSPH_FUZZ)
+  add_subdirectory(fuzz)
+endif()
 
 # Regression and validation tests of the driver (tests/regression/gsph_tests.py). Python from
 # Debian (/usr/bin/python3 with numpy and h5py), not whatever python3 is first on PATH.
@@ -10,12 +16,21 @@ endif()
 set(GSPH_TEST_ARGS --gsph $<TARGET_FILE:gsph_driver> --post ${PROJECT_SOURCE_DIR}/tools/gsph-post
     --mpiexec ${MPIEXEC_EXECUTABLE} --examples ${PROJECT_SOURCE_DIR}/examples --data ${PROJECT_SOURCE_DIR}/tests/data
     --work ${PROJECT_BINARY_DIR}/tests/work)
-foreach(t dambreak2d hydrostatic collapse2d collapse2d_mohrcoulomb soil_collapse2d shapes soil_collapse_2d3d elastic_beam3d elastic_beam2d parallel_equivalence restart crash_safety output viewers malloc_dump bad_input examples ts_types default_case help)
+if(GSPH_SANITIZE)
+  # under the sanitizers: a short MPI regression (sanitizer_mpi), no validation runs
+  set(GSPH_REGRESSION_TESTS sanitizer_mpi)
+else()
+  set(GSPH_REGRESSION_TESTS dambreak2d hydrostatic collapse2d collapse2d_mohrcoulomb soil_collapse2d shapes soil_collapse_2d3d elastic_beam3d elastic_beam2d
+      parallel_equivalence restart crash_safety output viewers malloc_dump bad_input arguments examples ts_types default_case help)
+endif()
+foreach(t ${GSPH_REGRESSION_TESTS})
   add_test(NAME regression_${t} COMMAND ${GSPH_PYTHON} ${PROJECT_SOURCE_DIR}/tests/regression/gsph_tests.py ${GSPH_TEST_ARGS} ${t})
-  set_tests_properties(regression_${t} PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1" TIMEOUT 900)
+  set_tests_properties(regression_${t} PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1;${GSPH_SANITIZER_ENV}" TIMEOUT 900 LABELS sanitize)
 endforeach()
 
-# The installed tree works for applications: CMake package and makefile.inc.
-add_test(NAME install_application COMMAND bash ${PROJECT_SOURCE_DIR}/tests/install/run_install_test.sh
-         ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}/tests/install ${PROJECT_BINARY_DIR}/tests/install_work)
-set_tests_properties(install_application PROPERTIES TIMEOUT 900)
+if(NOT GSPH_SANITIZE)
+  # The installed tree works for applications: CMake package and makefile.inc.
+  add_test(NAME install_application COMMAND bash ${PROJECT_SOURCE_DIR}/tests/install/run_install_test.sh
+           ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}/tests/install ${PROJECT_BINARY_DIR}/tests/install_work)
+  set_tests_properties(install_application PROPERTIES TIMEOUT 900)
+endif()

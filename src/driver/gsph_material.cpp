@@ -8,7 +8,8 @@
                    -path_steps 2000 -output curve.csv
 
    The material options are those of a body (-<body>_...) with the prefix -mat_; -dim 2 picks the
-   plane-strain defaults of the models (the Drucker-Prager cone). Errors print one line and exit 1.
+   plane-strain defaults of the models (the Drucker-Prager cone). Errors print one line and exit 1;
+   an option that nothing reads (a misspelling) is one, named with the closest known option.
 */
 #include <gsph.h>
 #include <gsphmaterial.h>
@@ -22,18 +23,25 @@ static PetscErrorCode Run(void)
   SPHMaterialCurve curve = {0, 0, NULL, NULL};
   char             out[PETSC_MAX_PATH_LEN] = "material_point.csv";
   PetscInt         dim = 3;
-  PetscBool        help_given;
+  PetscBool        help_given, strict = PETSC_TRUE;
 
   PetscFunctionBeginUser;
   PetscOptionsBegin(PETSC_COMM_WORLD, NULL, "gsph-material", "SPH");
   PetscCall(PetscOptionsInt("-dim", "Dimension of the case the material is for (2: plane-strain defaults, 3)", "SPHMaterialDrive", dim, &dim, NULL));
   PetscCall(PetscOptionsString("-output", "CSV file of the stress-strain curve", "SPHMaterialDrive", out, out, sizeof(out), NULL));
+  PetscCall(PetscOptionsBool("-sph_options_strict", "Refuse options that nothing reads (misspelled names)", "SPHOptionsCheckUnused", strict, &strict, NULL));
   PetscOptionsEnd();
   PetscCheck(dim == 2 || dim == 3, PETSC_COMM_WORLD, PETSC_ERR_ARG_OUTOFRANGE, "-dim %" PetscInt_FMT " must be 2 or 3", dim);
   PetscCall(SPHMaterialPathSetFromOptions(PETSC_COMM_WORLD, "path_", &path));
   PetscCall(PetscOptionsHasHelp(NULL, &help_given));
   if (help_given) PetscFunctionReturn(0);
   PetscCall(SPHMaterialDrive(PETSC_COMM_WORLD, "mat_", dim, &path, &curve));
+  if (strict) {
+    /* every option is read by now: one that was not is a mistake, refused before the curve is written */
+    PetscErrorCode ierr = SPHOptionsCheckUnused(PETSC_COMM_WORLD);
+    if (ierr) PetscCall(SPHMaterialCurveDestroy(&curve));
+    PetscCall(ierr);
+  }
   PetscCall(SPHMaterialCurveWriteCSV(&curve, out));
   {
     const PetscReal *last = curve.data + (size_t)(curve.nrow - 1) * curve.ncol;

@@ -49,8 +49,13 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cerrno>
+#include <csignal>
 #include <cstdlib>
 #include <cstring>
+#include <fcntl.h>
+#include <sys/wait.h>
+#include <unistd.h>
 #include <string>
 #include <vector>
 
@@ -522,6 +527,80 @@ static PetscErrorCode ReadCheckpoint(SPH sph, const char file[], int trailer)
   PetscFunctionReturn(0);
 }
 
+/* ---- reading a checkpoint without a checksum in a child process first ------------------------
+   HDF5 1.10 does not survive every damaged file: the fuzzer (tests/fuzz/fuzz_checkpoint.cpp) found
+   heap over-reads in its attribute decoding on checkpoints of format 3, which have no trailer to
+   refuse them with. So rank 0 reads such a file once in a child process (every attribute of every
+   object, every dataset, as the reader will) and the solver reads it only if the child survived;
+   a file whose trailer matches was written whole by GSPH and is read directly. */
+static herr_t ProbeAttribute(hid_t loc, const char *name, const H5A_info_t *, void *)
+{
+  hid_t a = H5Aopen(loc, name, H5P_DEFAULT);
+  if (a < 0) return -1;
+  hid_t       t = H5Aget_type(a), sp = H5Aget_space(a);
+  hssize_t    n = sp >= 0 ? H5Sget_simple_extent_npoints(sp) : -1;
+  size_t      sz = t >= 0 ? H5Tget_size(t) : 0;
+  herr_t      err = (n < 0 || sz == 0 || n > (1 << 20)) ? -1 : 0;
+  if (!err) {
+    std::vector<unsigned char> buf((size_t)n * sz + 64);
+    if (H5Tget_class(t) == H5T_STRING && H5Tis_variable_str(t) > 0) err = 0; /* GSPH's strings are fixed length */
+    else err = H5Aread(a, t, buf.data());
+  }
+  if (sp >= 0) H5Sclose(sp);
+  if (t >= 0) H5Tclose(t);
+  H5Aclose(a);
+  return err < 0 ? -1 : 0;
+}
+
+static herr_t ProbeLink(hid_t group, const char *name, const H5L_info_t *, void *)
+{
+  hid_t o = H5Oopen(group, name, H5P_DEFAULT);
+  if (o < 0) return -1;
+  herr_t err = H5Aiterate2(o, H5_INDEX_NAME, H5_ITER_NATIVE, NULL, ProbeAttribute, NULL) < 0 ? -1 : 0;
+  H5Oclose(o);
+  hid_t d = err ? -1 : H5Dopen2(group, name, H5P_DEFAULT);
+  if (d >= 0) { /* a dataset (a group does not open as one): read it whole as doubles */
+    hid_t    sp = H5Dget_space(d);
+    hssize_t n  = sp >= 0 ? H5Sget_simple_extent_npoints(sp) : -1;
+    if (n < 0 || n > ((hssize_t)1 << 31)) err = -1;
+    else {
+      std::vector<double> buf((size_t)n + 1);
+      err = H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf.data());
+    }
+    if (sp >= 0) H5Sclose(sp);
+    H5Dclose(d);
+  }
+  return err < 0 ? -1 : 0;
+}
+
+/* 0 the file reads whole in a child process, 2 HDF5 refused it there, 3 the child did not survive,
+   -1 no child could be made (the file is then read directly). */
+static int ProbeInChild(const char file[])
+{
+  fflush(stdout);
+  fflush(stderr);
+  const pid_t pid = fork();
+  if (pid < 0) return -1;
+  if (pid == 0) {
+    /* the child only reads: PETSc's and MPI's signal handlers (which would abort the job) off */
+    for (int sig : {SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT}) signal(sig, SIG_DFL);
+    const int null = open("/dev/null", O_WRONLY); /* whatever a failure prints: the parent reports it */
+    if (null >= 0) {
+      dup2(null, 1);
+      dup2(null, 2);
+    }
+    H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
+    const hid_t f = H5Fopen(file, H5F_ACC_RDONLY, H5P_DEFAULT);
+    int         ok = f >= 0 && H5Aiterate2(f, H5_INDEX_NAME, H5_ITER_NATIVE, NULL, ProbeAttribute, NULL) >= 0 && H5Lvisit(f, H5_INDEX_NAME, H5_ITER_NATIVE, ProbeLink, NULL) >= 0;
+    if (f >= 0) H5Fclose(f);
+    _exit(ok ? 0 : 2);
+  }
+  int st = 0;
+  while (waitpid(pid, &st, 0) < 0)
+    if (errno != EINTR) return -1;
+  return WIFEXITED(st) ? (WEXITSTATUS(st) ? 2 : 0) : 3;
+}
+
 /* Keeps the first message of an error, for the one line that names the file. */
 typedef struct {
   char msg[512];
@@ -555,8 +634,14 @@ PetscErrorCode SPHCheckpointRead_Private(SPH sph, const char file[])
   if (rank == 0) {
     status[0] = SPHFileVerifyChecksum_Private(file, &status[1]);
     if (!status[0]) status[0] = CheckFile(file);
+    if (!status[0] && !status[1]) {
+      const int probe = ProbeInChild(file);
+      if (probe > 0) status[0] = 4;
+      if (probe < 0) PetscCall(PetscInfo(sph, "-sph_restart %s: no child process to read the checkpoint first (%s); read directly\n", file, strerror(errno)));
+    }
   }
   PetscCallMPI(MPI_Bcast(status, 2, MPI_INT, 0, comm));
+  PetscCheck(status[0] != 4, comm, PETSC_ERR_FILE_UNEXPECTED, "-sph_restart %s: the checkpoint has no checksum (format 3 or older, or its trailer is damaged) and HDF5 cannot read it: truncated or corrupted", file);
   PetscCheck(status[0] != 1, comm, PETSC_ERR_FILE_OPEN, "-sph_restart %s: cannot open the checkpoint (no such file, or not readable)", file);
   PetscCheck(status[0] != 3, comm, PETSC_ERR_FILE_UNEXPECTED, "-sph_restart %s: the checkpoint does not match its checksum: corrupted or truncated", file);
   PetscCheck(status[0] != 2, comm, PETSC_ERR_FILE_UNEXPECTED, "-sph_restart %s: not a GSPH checkpoint (not an HDF5 file)", file);

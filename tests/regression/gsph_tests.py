@@ -874,6 +874,50 @@ def test_bad_input():
     print("%d bad inputs rejected (exit 1, one line naming the option or the file); existing output intact" % len(cases))
 
 
+def test_sanitizer_mpi():
+    """For the sanitizer build (ASan + UBSan): short runs through every part of the solver at 1 and
+    2 ranks (fluid with output and checkpoints, a restart that must continue bit for bit, soils of
+    both plastic models, an elastic beam with every solid option, shapes from STL and height-map
+    files, RK stepping) and every 8th entry of the bad-input catalogue (the option readers' error
+    paths, among them the EList values PETSc 3.18 overflows on): no sanitizer report, every good run
+    exits 0 and every bad one 1."""
+    sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+    import bad_inputs
+    d = fresh("san")
+    good = [(case("dambreak2d.yaml") + ["-sph_dp", "0.0146", "-sph_max_steps", "30", "-sph_output_interval", "1e-9", "-sph_checkpoint_interval", "15", "-sph_output_dir", d + "_a"], 2),
+            (case("dambreak2d.yaml") + ["-sph_dp", "0.0146", "-sph_max_steps", "30", "-sph_output_interval", "1e-9", "-sph_output_dir", d + "_b", "-sph_restart", os.path.join(d + "_a", "checkpoint_00000015.h5")], 2),
+            (case("aluminium_bars2d.yaml") + ["-sph_dp", "0.01", "-sph_max_steps", "10", "-sph_output_interval", "0", "-sph_summary", os.path.join(A.work, "san.json"), "-sph_probe", "0.1,0.05"], 2),
+            (case("aluminium_bars2d.yaml") + ["-sph_dp", "0.01", "-sph_max_steps", "5", "-sph_output_interval", "0", "-bars_material", "mohrcoulomb"], 1),
+            (case("elastic_beam3d.yaml") + ["-sph_max_steps", "3", "-sph_output_interval", "0", "-sph_artificial_stress", "0.2", "-sph_gradient_correction"], 1),
+            (case("dambreak_pier3d.yaml") + ["-sph_dp", "0.0146", "-sph_max_steps", "2", "-sph_output_interval", "0"], 1),
+            (case("embankment3d.yaml") + ["-sph_dp", "0.04", "-sph_max_steps", "2", "-sph_output_interval", "0"], 2),
+            (case("dambreak2d.yaml") + ["-sph_dp", "0.0146", "-sph_max_steps", "5", "-sph_output_interval", "0", "-ts_type", "rk", "-ts_rk_type", "3", "-sph_kernel_type", "wendlandc2"], 1)]
+    reports = ("ERROR: AddressSanitizer", "runtime error:", "ERROR: LeakSanitizer", "UndefinedBehaviorSanitizer")
+    for args, ranks in good:
+        p = run(args + ["-sph_monitor", "0"], ranks=ranks, check=False)
+        bad = [l for l in p.stderr.splitlines() if any(r in l for r in reports)]
+        print("%-4s %d rank(s) exit %d: %s" % ("ok" if not bad and p.returncode == 0 else "BAD", ranks, p.returncode, " ".join(args[1:2] + args[2:6])))
+        if bad or p.returncode:
+            fail("sanitizer report or failure: " + (bad[0] if bad else p.stderr[-2000:]))
+    a, b = state_by_id(last_h5(d + "_a")), state_by_id(last_h5(d + "_b"))
+    if not all(np.array_equal(np.asarray(x), np.asarray(y)) for x, y in zip(a, b)):
+        fail("the restart does not continue bit for bit")
+    run(case("dambreak2d.yaml") + ["-sph_dp", "0.0146", "-sph_max_steps", "4", "-sph_output_interval", "1e-9", "-sph_output_dir", d, "-sph_checkpoint_interval", "2"])
+    ds, d3 = fresh("san_soil"), fresh("san_3d")
+    run(case("aluminium_bars2d.yaml") + ["-sph_dp", "0.01", "-sph_max_steps", "2", "-sph_output_interval", "0", "-sph_output_dir", ds, "-sph_checkpoint_interval", "2"])
+    run(case("dambreak3d.yaml") + ["-sph_dp", "0.0146", "-sph_max_steps", "2", "-sph_output_interval", "0", "-sph_output_dir", d3, "-sph_checkpoint_interval", "2"])
+    ck = {"fluid": os.path.join(d, "checkpoint_00000004.h5"), "soil": os.path.join(ds, "checkpoint_00000002.h5"), "3d": os.path.join(d3, "checkpoint_00000002.h5")}
+    cases = bad_inputs.cases(A, d, ck, case)
+    chosen = cases[::8] + [c for c in cases if "-tank_wall_slip" in c[0] or "-sph_kernel_type" in c[0]]
+    for args, want, ranks in chosen:
+        p = run(args, ranks=ranks, check=False)
+        bad = [l for l in p.stderr.splitlines() if any(r in l for r in reports)]
+        err = error_lines(p, ranks)
+        if bad or p.returncode != 1 or len(err) != 1:
+            fail("bad input %s: exit %d, %s" % (" ".join(args), p.returncode, bad[0] if bad else " | ".join(err)))
+    print("%d good runs and %d bad inputs under the sanitizers: no report" % (len(good) + 3, len(chosen)))
+
+
 def test_examples():
     """Each example runs (short, coarse) and its diagnostics match the stored expectation."""
     with open(os.path.join(A.data, "expected_examples.json")) as fp:
@@ -909,6 +953,32 @@ def test_ts_types():
         print("%-40s steps %4d  t %.6f  KE %.6e  mass change %.1e" % (" ".join(args), S["steps"], S["final_time"], S["kinetic_energy"], S["mass_relative_change"]))
         if abs(S["final_time"] - 0.02) > 1e-12 or abs(S["mass_relative_change"]) > 1e-12 or not S["kinetic_energy"] > 0:
             fail("-ts_type %s did not integrate the case" % " ".join(args))
+
+
+def test_arguments():
+    """Arguments reach PETSc as they are given (the driver no longer joins and re-splits them): an
+    output directory and a checkpoint path with spaces are used as named, "-sph_bodies 'water, tank'"
+    names both bodies, and the command line wins over the case file."""
+    base = fresh("args")
+    d = os.path.join(base, "out dir with spaces")
+    run(case("dambreak2d.yaml") + ["-sph_dp", "0.0146", "-sph_max_steps", "4", "-sph_output_interval", "1e-9", "-sph_checkpoint_interval", "2",
+                                   "-sph_output_dir", d, "-sph_bodies", "water, tank", "-sph_summary", os.path.join(d, "s 1.json")])
+    if sorted(os.listdir(base)) != ["out dir with spaces"]:
+        fail("the output went elsewhere: %s" % os.listdir(base))
+    if summary(os.path.join(d, "s 1.json"))["steps"] != 4:
+        fail("the run did not take its 4 steps")
+    with h5py.File(last_h5(d), "r") as h:
+        bodies = set(np.asarray(h["/particle_fields/body"]).ravel().astype(int).tolist())
+    if bodies != {0, 1}:
+        fail("-sph_bodies 'water, tank' gave the bodies %s" % sorted(bodies))
+    chk = os.path.join(d, "checkpoint_00000002.h5")
+    before = state_by_id(last_h5(d))
+    run(case("dambreak2d.yaml") + ["-sph_dp", "0.0146", "-sph_max_steps", "4", "-sph_output_interval", "1e-9", "-sph_output_dir", d,
+                                   "-sph_bodies", "water, tank", "-sph_restart", chk])
+    after = state_by_id(last_h5(d))
+    if not all(np.array_equal(np.asarray(x), np.asarray(y)) for x, y in zip(before, after)):
+        fail("the restart from %r does not continue bit for bit" % chk)
+    print("output in %r, bodies %s, restart from %r: ok" % (d, sorted(bodies), chk))
 
 
 def test_default_case():

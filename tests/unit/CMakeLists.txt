@@ -4,7 +4,7 @@
 # threads on an oversubscribed machine slow MPI runs down by orders of magnitude.
 find_package(GTest REQUIRED)
 
-add_executable(gsph_unit main.cpp test_kernel.cpp test_eos.cpp test_solver.cpp test_solid.cpp test_integrator.cpp test_hourglass.cpp test_mohrcoulomb.cpp test_material.cpp test_geometry.cpp)
+add_executable(gsph_unit main.cpp test_kernel.cpp test_eos.cpp test_solver.cpp test_solid.cpp test_integrator.cpp test_hourglass.cpp test_mohrcoulomb.cpp test_material.cpp test_geometry.cpp test_options.cpp)
 target_link_libraries(gsph_unit PRIVATE gsph GTest::gtest)
 
 add_executable(gsph_halo_mpi main.cpp test_halo_mpi.cpp)
@@ -15,8 +15,11 @@ endforeach()
 
 set(GSPH_MPIEXEC ${MPIEXEC_EXECUTABLE} --allow-run-as-root --oversubscribe ${MPIEXEC_NUMPROC_FLAG})
 add_test(NAME gsph_unit COMMAND ${GSPH_MPIEXEC} 1 $<TARGET_FILE:gsph_unit>)
-set_tests_properties(gsph_unit PROPERTIES ENVIRONMENT OMP_NUM_THREADS=1 TIMEOUT 300)
+set_tests_properties(gsph_unit PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1;${GSPH_SANITIZER_ENV}" TIMEOUT 600)
 foreach(np 2 4)
+  if(GSPH_SANITIZE AND np GREATER 2)
+    continue()
+  endif()
   add_test(NAME gsph_halo_mpi_${np} COMMAND ${GSPH_MPIEXEC} ${np} $<TARGET_FILE:gsph_halo_mpi>)
-  set_tests_properties(gsph_halo_mpi_${np} PROPERTIES ENVIRONMENT OMP_NUM_THREADS=1 PROCESSORS ${np} TIMEOUT 300)
+  set_tests_properties(gsph_halo_mpi_${np} PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1;${GSPH_SANITIZER_ENV}" PROCESSORS ${np} TIMEOUT 600)
 endforeach()

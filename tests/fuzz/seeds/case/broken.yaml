@@ -1,0 +1,3 @@
+sph:
+  dim: 2
+  bodies: [water
