@@ -9,7 +9,7 @@ rm -rf "$work"; mkdir -p "$work/corpus" "$work/artifacts"
 cd "$work"
 # leaks: the error paths of PETSc-style code return without freeing what they made (the solver's
 # own leaks at exit are checked by regression_malloc_dump with PETSc's -malloc_dump)
-export ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+export ASAN_OPTIONS=detect_leaks=0:abort_on_error=1:quarantine_size_mb=16 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 "$exe" -seed=14 -max_total_time="$seconds" -timeout=30 -rss_limit_mb=2560 -max_len="$maxlen" -print_final_stats=1 \
   -artifact_prefix="$work/artifacts/" "$work/corpus" "$seeds" > "$work/log" 2>&1 || { tail -60 "$work/log"; echo "FAIL: $(basename "$exe") found a crash, a hang or a sanitizer report; input in $work/artifacts"; exit 1; }
 runs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$work/log" | grep -o '[0-9]*$')
