@@ -9,6 +9,21 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 option(GSPH_BUILD_TESTS "Build the test suite" ON)
 option(GSPH_NATIVE "Compile for the build machine's CPU (-march=native)" OFF)
+# A sanitizer build (tools/gsph-build test makes one with clang in build-asan): AddressSanitizer and
+# UndefinedBehaviorSanitizer on every target, every undefined-behaviour report fatal; its test suite
+# is the unit tests, a short MPI regression and, with GSPH_FUZZ (clang's libFuzzer), the fuzz targets.
+option(GSPH_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(GSPH_FUZZ "Build the libFuzzer targets of the file readers (clang; with GSPH_SANITIZE)" OFF)
+if(GSPH_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(GSPH_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "GSPH_FUZZ needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link) # coverage of the library's code guides the fuzzers
+endif()
 
 include(GNUInstallDirs)
 find_package(MPI REQUIRED COMPONENTS C CXX)
@@ -26,7 +41,7 @@ add_library(GSPH::gsph ALIAS gsph)
 target_include_directories(gsph
   PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/gsph>
          ${HDF5_INCLUDE_DIRS})
-target_link_libraries(gsph PUBLIC PkgConfig::PETSC MPI::MPI_CXX OpenMP::OpenMP_CXX Eigen3::Eigen)
+target_link_libraries(gsph PUBLIC PkgConfig::PETSC MPI::MPI_CXX OpenMP::OpenMP_CXX Eigen3::Eigen ${HDF5_C_LIBRARIES}) # HDF5: the checkpoint reader silences its diagnostics
 target_compile_options(gsph PRIVATE $<$<CXX_COMPILER_ID:GNU>:-Wall -Wno-unknown-pragmas>)
 
 # CGAL >= 5.5 (header-only; Debian libcgal-dev) for the closed-mesh shapes of gsph::geom. Its headers
@@ -60,7 +75,8 @@ set_target_properties(gsph_driver PROPERTIES OUTPUT_NAME gsph)
 target_link_libraries(gsph_driver PRIVATE gsph)
 target_compile_definitions(gsph_driver PRIVATE
   GSPH_SOURCE_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples"
-  GSPH_INSTALL_EXAMPLES_DIR="${CMAKE_INSTALL_FULL_DATADIR}/gsph/examples")
+  GSPH_INSTALL_EXAMPLES_DIR="${CMAKE_INSTALL_FULL_DATADIR}/gsph/examples"
+  GSPH_INSTALL_DATADIR="${CMAKE_INSTALL_DATADIR}" GSPH_BUILD_DIR="${PROJECT_BINARY_DIR}")
 install(DIRECTORY examples/ DESTINATION ${CMAKE_INSTALL_DATADIR}/gsph/examples)
 
 # gsph-material: the single-point material driver (SPHMaterialDrive)

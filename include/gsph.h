@@ -39,6 +39,11 @@ PETSC_EXTERN PetscErrorCode SPHFinalizePackage(void);
 PETSC_EXTERN PetscErrorCode SPHCreate(MPI_Comm, SPH *);
 PETSC_EXTERN PetscErrorCode SPHSetFromOptions(SPH);
 PETSC_EXTERN PetscErrorCode SPHSetUp(SPH);
+/* SPHStep: one time step (dt from the CFL, force and skin conditions, or -sph_dt), clipped so that
+   it ends at -sph_end_time; then the monitors. Once the end time is reached it refuses to step
+   (an error; raise -sph_end_time to go on). It writes no output: SPHWriteOutput and
+   SPHWriteCheckpoint do, and SPHSolve, which steps to the end time, writes them at the intervals
+   the options set. */
 PETSC_EXTERN PetscErrorCode SPHStep(SPH);
 PETSC_EXTERN PetscErrorCode SPHSolve(SPH);
 PETSC_EXTERN PetscErrorCode SPHView(SPH, PetscViewer);
@@ -49,6 +54,9 @@ PETSC_EXTERN PetscErrorCode SPHGetDimension(SPH, PetscInt *);
 PETSC_EXTERN PetscErrorCode SPHGetTime(SPH, PetscReal *);
 PETSC_EXTERN PetscErrorCode SPHGetStepNumber(SPH, PetscInt *);
 PETSC_EXTERN PetscErrorCode SPHGetTimeStep(SPH, PetscReal *);
+/* SPHGetNumberOfParticles(sph, &nlocal, &nglobal): nlocal the particles this rank owns (ghosts are
+   never counted), nglobal their sum over the solver's communicator, walls included; either pointer
+   may be NULL (nglobal != NULL makes the call collective). */
 PETSC_EXTERN PetscErrorCode SPHGetNumberOfParticles(SPH, PetscInt *, PetscInt *);
 PETSC_EXTERN PetscErrorCode SPHGetTS(SPH, TS *);
 
@@ -122,11 +130,21 @@ typedef struct {
 } SPHOscillation;
 PETSC_EXTERN PetscErrorCode SPHAnalyzeOscillation(PetscInt, const PetscReal[], const PetscReal[], PetscInt, SPHOscillation *);
 
-/* Particle access: a pointer to the owned particles' values of one output field
-   ("position", "velocity", "density", "pressure", "mass", "h", "id", "body",
-   "kind" (0 fluid, 1 wall, 2 solid), "rank", and for solids "stress" (6: xx yy zz xy yz xz),
-   "plastic_strain", "displacement"; 0 on other particles).
-   The data are copied into a buffer owned by the solver, valid until the next call. */
+/* Particle access: SPHGetParticleField(sph, name, &n, &bs, &data) gives the values of one field of
+   the particles this rank owns, in the rank's current (Morton) order:
+     n     the number of owned particles (SPHGetNumberOfParticles's nlocal),
+     bs    the values per particle: dim for "position", "velocity" and "displacement" (not padded),
+           6 for "stress", a model's own size for its fields, 1 for the rest,
+     data  n * bs reals, particle after particle (particle p's c-th value is data[p * bs + c]).
+   Fields: "position", "velocity", "density", "pressure", "mass", "h", "id" (the global id, an
+   integer < 2^53 stored as a real), "body" (the index into -sph_bodies), "kind" (0 fluid, 1 wall,
+   2 solid), "rank", and for solids "stress" (xx yy zz xy yz xz, Pa, tension positive),
+   "plastic_strain", "displacement" (0 on other particles), and each material model's own output
+   fields (as in the output files, e.g. Mohr-Coulomb's "yield_mode").
+   Buffer lifetime: data point into ONE buffer owned by the solver, which the next
+   SPHGetParticleField call reuses (and SPHStep, SPHSolve, SPHWriteOutput and SPHWriteCheckpoint
+   call it): copy what you keep before the next call. n and bs may be NULL, data may not. Not
+   collective. An unknown name is an error. */
 PETSC_EXTERN PetscErrorCode SPHGetParticleField(SPH, const char[], PetscInt *, PetscInt *, const PetscReal **);
 
 /* Topology changes between steps: remove owned particles by local index, or add particles that are
@@ -134,7 +152,10 @@ PETSC_EXTERN PetscErrorCode SPHGetParticleField(SPH, const char[], PetscInt *, P
 PETSC_EXTERN PetscErrorCode SPHRemoveParticles(SPH, PetscInt, const PetscInt[]);
 PETSC_EXTERN PetscErrorCode SPHAddParticleCopies(SPH, PetscInt, const PetscInt[], const PetscReal[]);
 
-/* Monitors: called after every step (and once after set-up with step 0). */
+/* Monitors: fn(sph, step, time, ctx) is called after every step, by SPHStep itself (so also when
+   an application steps with SPHStep rather than SPHSolve), and once with step 0 before the first
+   step of a fresh run (not of a restart); at most 8, called in the order set; destroy(&ctx) at
+   SPHDestroy. */
 typedef PetscErrorCode (*SPHMonitorFn)(SPH, PetscInt, PetscReal, void *);
 PETSC_EXTERN PetscErrorCode SPHMonitorSet(SPH, SPHMonitorFn, void *, PetscErrorCode (*)(void **));
 
@@ -151,6 +172,21 @@ PETSC_EXTERN PetscErrorCode SPHWriteSummary(SPH, const char[]);
 PETSC_EXTERN PetscErrorCode SPHSetStrengthReduction(SPH, PetscReal);
 PETSC_EXTERN PetscErrorCode SPHSolveFactorOfSafety(SPH);
 PETSC_EXTERN PetscErrorCode SPHGetFactorOfSafety(SPH, PetscReal *, PetscReal *, PetscReal *, PetscInt *);
+/* Options checking. SPHSetUp refuses every option of the database that nothing has read by then
+   (PetscOptionsLeftGet: a misspelled name, a YAML key that maps to no option, an option of a body
+   that -sph_bodies does not list), naming each with the closest known option, unless
+   -sph_options_strict 0. The options PETSc reads only in PetscFinalize (-log_view, -malloc_dump,
+   -memory_view, -options_left, ...) are never refused. An application that reads options of its
+   own after SPHSetUp registers them first: SPHOptionsRegister("-app_steps"), or a whole prefix
+   with SPHOptionsRegister("-app_*"). SPHOptionsCheckUnused(comm) is the check itself (collective:
+   every rank raises the same error). */
+PETSC_EXTERN PetscErrorCode SPHOptionsRegister(const char[]);
+/* SPHOptionsInsertCase(comm, file, argc, argv): insert a YAML case file (sph: {end_time: 1} is
+   -sph_end_time 1) into the options database under the command line argc/argv (its options keep
+   their values; argc 0: none). A file that cannot be read, does not parse or holds no option is an
+   error naming it. gsph's -options_file_yaml. */
+PETSC_EXTERN PetscErrorCode SPHOptionsInsertCase(MPI_Comm, const char[], int, char **);
+PETSC_EXTERN PetscErrorCode SPHOptionsCheckUnused(MPI_Comm);
 
 /* A one-line error handler for drivers: prints "gsph: error: <message>" once per error. */
 PETSC_EXTERN PetscErrorCode SPHErrorHandlerOneLine(MPI_Comm, int, const char *, const char *, PetscErrorCode, PetscErrorType, const char *, void *);

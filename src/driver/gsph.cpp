@@ -6,11 +6,17 @@
    With no case (no -sph_bodies anywhere) it runs the default case, examples/aluminium_bars2d.yaml.
    Errors print one line "gsph: error: ..." and exit with status 1 (-gsph_traceback for PETSc's
    full traceback instead). The YAML case files are read here, after PetscInitialize, so that a file
-   that is missing or does not parse gets the same one-line error; the command line is inserted
-   again afterwards and keeps its precedence over the file, as in PETSc's own -options_file_yaml.
+   that is missing, does not parse or is empty gets the same one-line error; an option of a case
+   file is set only where the command line does not give it, so the command line keeps its
+   precedence over the file, as in PETSc's own -options_file_yaml, and every argument reaches PETSc
+   as it was given (with its spaces).
 */
 #include <gsph.h>
+#include <cctype>
+#include <climits>
+#include <cstdlib>
 #include <cstring>
+#include <set>
 #include <string>
 #include <vector>
 #include <unistd.h>
@@ -18,67 +24,76 @@
 static const char help[] = "GSPH: smoothed particle hydrodynamics for soil and other geomaterials.\n"
                            "Usage: gsph -options_file_yaml case.yaml [options]; gsph with no case runs the default case.\n\n";
 
+/* The default case: $GSPH_EXAMPLES_DIR/default.yaml, else the installed examples beside this
+   executable (<prefix>/bin/gsph -> <prefix>/<datadir>/gsph/examples), else the install directory
+   configured at build time, else (only for the executable of the build tree) the source tree's. */
 static PetscErrorCode FindDefaultCase(char path[], size_t len, PetscBool *found)
 {
-  const char *candidates[] = {GSPH_INSTALL_EXAMPLES_DIR "/aluminium_bars2d.yaml", GSPH_SOURCE_EXAMPLES_DIR "/aluminium_bars2d.yaml"};
-  const char *env          = getenv("GSPH_EXAMPLES_DIR");
+  std::vector<std::string> candidates;
+  const char              *env = getenv("GSPH_EXAMPLES_DIR");
+  char                     exe[PETSC_MAX_PATH_LEN];
+  const ssize_t            n = readlink("/proc/self/exe", exe, sizeof(exe) - 1);
+  std::string              bindir;
 
   PetscFunctionBeginUser;
   *found = PETSC_FALSE;
-  if (env) {
-    PetscCall(PetscSNPrintf(path, len, "%s/default.yaml", env));
-    if (access(path, R_OK) == 0) *found = PETSC_TRUE;
+  if (n > 0) {
+    exe[n]             = 0;
+    const char *slash  = strrchr(exe, '/');
+    if (slash) bindir = std::string(exe, (size_t)(slash - exe));
   }
-  for (const char *c : candidates) {
-    if (*found) break;
-    if (access(c, R_OK) == 0) {
-      PetscCall(PetscStrncpy(path, c, len));
-      *found = PETSC_TRUE;
+  if (env) candidates.push_back(std::string(env) + "/default.yaml");
+  if (!bindir.empty()) candidates.push_back(bindir + "/../" GSPH_INSTALL_DATADIR "/gsph/examples/aluminium_bars2d.yaml");
+  candidates.push_back(GSPH_INSTALL_EXAMPLES_DIR "/aluminium_bars2d.yaml");
+  if (bindir == GSPH_BUILD_DIR) candidates.push_back(GSPH_SOURCE_EXAMPLES_DIR "/aluminium_bars2d.yaml");
+  for (const std::string &c : candidates) {
+    if (access(c.c_str(), R_OK) != 0) continue;
+    char real[PETSC_MAX_PATH_LEN];
+    PetscCall(PetscStrncpy(path, realpath(c.c_str(), real) ? real : c.c_str(), len));
+    *found = PETSC_TRUE;
+    break;
+  }
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode Solve(SPH sph, PetscBool help, PetscBool view)
+{
+  PetscFunctionBeginUser;
+  PetscCall(SPHSetFromOptions(sph));
+  if (!help) {
+    PetscBool fos = PETSC_FALSE;
+    PetscCall(PetscOptionsGetBool(NULL, NULL, "-sph_fos", &fos, NULL));
+    if (fos) PetscCall(SPHSolveFactorOfSafety(sph)); /* trials, then the case at the failing end of the bracket */
+    else {
+      PetscCall(SPHSetUp(sph));
+      if (view) PetscCall(SPHView(sph, NULL));
+      PetscCall(SPHSolve(sph));
     }
   }
   PetscFunctionReturn(0);
 }
 
-/* Insert a YAML options file, then the command line again (it wins over the file). */
-static PetscErrorCode InsertCase(const char file[], const std::string &cmdline)
+static PetscErrorCode Run(int argc, char **argv, const std::vector<std::string> &yaml, PetscBool yaml_missing)
 {
   PetscErrorCode ierr;
-
-  PetscFunctionBeginUser;
-  PetscCheck(access(file, R_OK) == 0, PETSC_COMM_WORLD, PETSC_ERR_FILE_OPEN, "-options_file_yaml %s: cannot read the file", file);
-  PetscCall(PetscPushErrorHandler(PetscReturnErrorHandler, NULL));
-  ierr = PetscOptionsInsertFileYAML(PETSC_COMM_WORLD, NULL, file, PETSC_TRUE);
-  PetscCall(PetscPopErrorHandler());
-  PetscCheck(!ierr, PETSC_COMM_WORLD, PETSC_ERR_FILE_READ, "-options_file_yaml %s: not a valid YAML options file (PETSc's YAML parser rejected it)", file);
-  if (!cmdline.empty()) PetscCall(PetscOptionsInsertString(NULL, cmdline.c_str()));
-  PetscFunctionReturn(0);
-}
-
-static PetscErrorCode Run(int argc, char **argv, const std::vector<std::string> &yaml)
-{
   SPH       sph;
   PetscBool hasbodies, help = PETSC_FALSE, view = PETSC_FALSE;
 
-  std::string cmdline;
-
   PetscFunctionBeginUser;
-  for (int i = 1; i < argc; i++) {
-    cmdline += argv[i];
-    cmdline += ' ';
-  }
+  PetscCheck(!yaml_missing, PETSC_COMM_WORLD, PETSC_ERR_ARG_WRONG, "-options_file_yaml needs a file name (the case file)");
   std::string lastcase;
   for (const std::string &f : yaml) {
-    PetscCall(InsertCase(f.c_str(), cmdline));
+    PetscCall(SPHOptionsInsertCase(PETSC_COMM_WORLD, f.c_str(), argc, argv));
     lastcase = f;
   }
   PetscCall(PetscOptionsHasName(NULL, NULL, "-sph_bodies", &hasbodies));
-  if (!hasbodies) {
+  if (!hasbodies && yaml.empty()) {
     char      file[PETSC_MAX_PATH_LEN];
     PetscBool found;
     PetscCall(FindDefaultCase(file, sizeof(file), &found));
     PetscCheck(found, PETSC_COMM_WORLD, PETSC_ERR_FILE_OPEN, "no case given (-options_file_yaml FILE) and the default case examples/aluminium_bars2d.yaml was not found (set GSPH_EXAMPLES_DIR)");
     PetscCall(PetscPrintf(PETSC_COMM_WORLD, "gsph: no case given, running the default case %s\n", file));
-    PetscCall(InsertCase(file, cmdline));
+    PetscCall(SPHOptionsInsertCase(PETSC_COMM_WORLD, file, argc, argv));
     lastcase = file;
   }
   if (!lastcase.empty()) {
@@ -95,17 +110,16 @@ static PetscErrorCode Run(int argc, char **argv, const std::vector<std::string> 
   }
   PetscCall(PetscOptionsHasHelp(NULL, &help));
   PetscCall(PetscOptionsGetBool(NULL, NULL, "-sph_view", &view, NULL));
+  PetscCall(SPHOptionsRegister("-sph_view"));
+  PetscCall(SPHOptionsRegister("-gsph_traceback"));
   PetscCall(SPHCreate(PETSC_COMM_WORLD, &sph));
-  PetscCall(SPHSetFromOptions(sph));
-  if (!help) {
-    PetscBool fos = PETSC_FALSE;
-    PetscCall(PetscOptionsGetBool(NULL, NULL, "-sph_fos", &fos, NULL));
-    if (fos) PetscCall(SPHSolveFactorOfSafety(sph)); /* trials, then the case at the failing end of the bracket */
-    else {
-      PetscCall(SPHSetUp(sph));
-      if (view) PetscCall(SPHView(sph, NULL));
-      PetscCall(SPHSolve(sph));
-    }
+  ierr = Solve(sph, help, view);
+  if (ierr) {
+    /* the error is reported (one line); free what was made without a second report */
+    PetscCall(PetscPushErrorHandler(PetscReturnErrorHandler, NULL));
+    (void)SPHDestroy(&sph);
+    PetscCall(PetscPopErrorHandler());
+    return ierr;
   }
   PetscCall(SPHDestroy(&sph));
   PetscFunctionReturn(0);
@@ -114,14 +128,15 @@ static PetscErrorCode Run(int argc, char **argv, const std::vector<std::string> 
 int main(int argc, char **argv)
 {
   PetscErrorCode ierr;
-  PetscBool      traceback = PETSC_FALSE;
+  PetscBool      traceback = PETSC_FALSE, yaml_missing = PETSC_FALSE;
   std::vector<std::string> yaml;
   std::vector<char *>      args;
 
   /* take the case files out of the command line: they are read after the error handler is set */
   for (int i = 0; i < argc; i++) {
-    if (!strcmp(argv[i], "-options_file_yaml") && i + 1 < argc) {
-      yaml.push_back(argv[++i]);
+    if (!strcmp(argv[i], "-options_file_yaml")) {
+      if (i + 1 < argc) yaml.push_back(argv[++i]);
+      else yaml_missing = PETSC_TRUE; /* reported once the one-line handler is in place */
       continue;
     }
     args.push_back(argv[i]);
@@ -133,7 +148,7 @@ int main(int argc, char **argv)
   if (ierr) return 1;
   ierr = PetscOptionsGetBool(NULL, NULL, "-gsph_traceback", &traceback, NULL);
   if (!traceback) ierr = PetscPushErrorHandler(SPHErrorHandlerOneLine, NULL);
-  if (!ierr) ierr = Run(argc, argv, yaml);
+  if (!ierr) ierr = Run(argc, argv, yaml, yaml_missing);
   if (!traceback) PetscPopErrorHandler();
   PetscErrorCode fierr = PetscFinalize();
   return (ierr || fierr) ? 1 : 0;

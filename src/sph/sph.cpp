@@ -2,7 +2,9 @@
 #include "sphimpl.h"
 #include "../material/material.h"
 #include <petscdmswarm.h>
+#include <cctype>
 #include <cstring>
+#include <string>
 
 PetscClassId  SPH_CLASSID;
 PetscLogEvent SPH_Neighbours, SPH_Rates, SPH_Halo, SPH_Migrate, SPH_Sort, SPH_Output, SPH_Checkpoint, SPH_Setup;
@@ -103,6 +105,8 @@ PetscErrorCode SPHCreate(MPI_Comm comm, SPH *out)
   sph->unit_state          = MPI_DATATYPE_NULL;
   sph->unit_derived        = MPI_DATATYPE_NULL;
   sph->unit_grad           = MPI_DATATYPE_NULL;
+  sph->options_strict      = PETSC_TRUE;
+  sph->monitored_step      = -1;
   PetscCall(PetscStrcpy(sph->kernel_type, "cubic"));
   PetscCall(PetscStrcpy(sph->output_dir, "output"));
   *out = sph;
@@ -127,11 +131,23 @@ static PetscErrorCode SPHBodySetFromOptions(SPH sph, SPHBody *b, PetscReal dp_de
   PetscCall(SPHBodyReadGeometry_Private(sph, b, PETSC_TRUE));
   PetscOptionsBegin(comm, b->prefix, "Body", "SPH");
   PetscCall(PetscOptionsEList("-type", "What the body's particles are: fluid, wall or solid (soil, elastic)", "None", SPHBodyKinds, 3, SPHBodyKinds[kind], &kind, NULL));
-  PetscCall(PetscOptionsReal("-dp", "Particle spacing [m]", "None", b->dp, &b->dp, NULL));
-  PetscCall(PetscSNPrintf(opt, sizeof(opt), "-%sdp", b->prefix));
-  PetscCheck(b->dp > 0, comm, PETSC_ERR_ARG_OUTOFRANGE, "body %s: particle spacing %s (or -sph_dp) %g must be > 0", b->name, opt, (double)b->dp);
-  PetscCall(PetscOptionsReal("-h_factor", "Smoothing length over particle spacing h/dp [-]", "None", b->hfac, &b->hfac, NULL));
-  PetscCheck(b->hfac > 0, comm, PETSC_ERR_ARG_OUTOFRANGE, "body %s: smoothing length factor -%sh_factor %g must be > 0 (h <= 0)", b->name, b->prefix, (double)b->hfac);
+  PetscCall(PetscOptionsReal("-dp", "Particle spacing [m]", "None", b->dp, &b->dp, &set));
+  /* the message names the option the value came from: the body's own, or the case's default */
+  PetscCall(PetscSNPrintf(opt, sizeof(opt), set ? "-%sdp" : "-sph_dp", b->prefix));
+  if (!set) {
+    PetscBool dflt;
+    PetscCall(PetscOptionsHasName(NULL, NULL, "-sph_dp", &dflt));
+    PetscCheck(dflt, comm, PETSC_ERR_ARG_WRONG, "body %s: no particle spacing: give -sph_dp or -%sdp (m)", b->name, b->prefix);
+  }
+  PetscCheck(b->dp > 0, comm, PETSC_ERR_ARG_OUTOFRANGE, "body %s: %s %g m must be > 0 (the particle spacing)", b->name, opt, (double)b->dp);
+  {
+    PetscReal ext = PETSC_MAX_REAL;
+    for (PetscInt d = 0; d < sph->dim; d++) ext = PetscMin(ext, sph->domain_hi[d] - sph->domain_lo[d]);
+    PetscCheck(b->dp <= ext, comm, PETSC_ERR_ARG_OUTOFRANGE, "body %s: %s %g m is larger than the domain (its smallest extent is %g m)", b->name, opt, (double)b->dp, (double)ext);
+  }
+  PetscCall(PetscOptionsReal("-h_factor", "Smoothing length over particle spacing h/dp [-]", "None", b->hfac, &b->hfac, &set));
+  PetscCall(PetscSNPrintf(opt, sizeof(opt), set ? "-%sh_factor" : "-sph_h_factor", b->prefix));
+  PetscCheck(b->hfac > 0 && b->hfac <= 10, comm, PETSC_ERR_ARG_OUTOFRANGE, "body %s: %s %g is outside (0, 10] (the smoothing length over the spacing)", b->name, opt, (double)b->hfac);
   n = sph->dim;
   PetscCall(PetscOptionsRealArray("-velocity", "Initial (fluid) or prescribed (wall) velocity [m/s]", "None", b->velocity, &n, NULL));
   if (kind == SPH_BODY_SOLID) {
@@ -174,7 +190,8 @@ static PetscErrorCode SPHBodySetFromOptions(SPH sph, SPHBody *b, PetscReal dp_de
   } else if (kind == SPH_BODY_WALL) {
     PetscReal rho = -1;
     PetscCall(PetscOptionsEList("-wall_slip", "Wall condition for the fluid: noslip or freeslip", "None", SPHWallSlips, 2, SPHWallSlips[slip], &slip, NULL));
-    PetscCall(PetscOptionsInt("-layers", "Number of wall particle layers of a tank, and of a wall from a shape other than block (default: enough to fill the kernel support)", "None", b->layers, &b->layers, NULL));
+    PetscCall(PetscOptionsInt("-layers", "Number of wall particle layers of a tank, and of a wall from a shape other than block (default: enough to fill the kernel support)", "None", b->layers, &b->layers, &set));
+    PetscCheck(!set || (b->layers >= 1 && b->layers <= 100), comm, PETSC_ERR_ARG_OUTOFRANGE, "body %s: -%slayers %" PetscInt_FMT " is outside [1, 100]", b->name, b->prefix, b->layers);
     PetscCall(PetscOptionsBool("-open_top", "Tank without a lid", "None", b->open_top, &b->open_top, NULL));
     PetscCall(PetscOptionsReal("-density", "Reference density of the wall particles' mass, normally the fluid's [kg/m^3] (required)", "None", rho, &rho, &set));
     PetscCall(PetscSNPrintf(opt, sizeof(opt), "-%sdensity", b->prefix));
@@ -216,7 +233,29 @@ static PetscErrorCode SPHBodySetFromOptions(SPH sph, SPHBody *b, PetscReal dp_de
   PetscFunctionReturn(0);
 }
 
+static PetscErrorCode SPHSetFromOptions_Read(SPH);
+
+/* An error while reading the options (a required option missing, say) may come from a misspelled
+   one: the message then also names the unknown options that look like a known name. */
 PetscErrorCode SPHSetFromOptions(SPH sph)
+{
+  PetscErrorCode ierr;
+  char           msg[1024] = "";
+
+  PetscFunctionBegin;
+  PetscValidHeaderSpecific(sph, SPH_CLASSID, 1);
+  PetscCall(PetscPushErrorHandler(SPHOptionsKeepError_Private, msg));
+  ierr = SPHSetFromOptions_Read(sph);
+  PetscCall(PetscPopErrorHandler());
+  if (ierr) {
+    std::string hint;
+    PetscCall(SPHOptionsMisspelled_Private(msg, hint));
+    SETERRQ(PetscObjectComm((PetscObject)sph), ierr, "%s%s", msg, hint.c_str());
+  }
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode SPHSetFromOptions_Read(SPH sph)
 {
   MPI_Comm  comm = PetscObjectComm((PetscObject)sph);
   PetscInt  n, ntypes;
@@ -229,6 +268,7 @@ PetscErrorCode SPHSetFromOptions(SPH sph)
   PetscFunctionBegin;
   PetscValidHeaderSpecific(sph, SPH_CLASSID, 1);
   PetscCall(SPHKernelGetTypes(&ntypes, &ktypes));
+  PetscCall(SPHOptionsSetFromOptions_Private(sph));
   PetscObjectOptionsBegin((PetscObject)sph);
   PetscOptionsHeadBegin(PetscOptionsObject, "Domain and physics");
   PetscCall(PetscOptionsInt("-sph_dim", "Spatial dimension (2: plane, 3)", "None", sph->dim, &sph->dim, NULL));
@@ -320,7 +360,7 @@ PetscErrorCode SPHSetFromOptions(SPH sph)
       PetscBool isvtk, ish5;
       PetscCall(PetscStrcmp(tok, "vtk", &isvtk));
       PetscCall(PetscStrcmp(tok, "hdf5", &ish5));
-      PetscCheck(isvtk || ish5, comm, PETSC_ERR_ARG_UNKNOWN_TYPE, "-sph_output_format: %s is not an output format (vtk, hdf5)", tok);
+      PetscCheck(isvtk || ish5, comm, PETSC_ERR_ARG_UNKNOWN_TYPE, "-sph_output_format %s: %s is not an output format (vtk, hdf5)", formats, tok);
       if (isvtk) sph->output_vtk = PETSC_TRUE;
       if (ish5) sph->output_hdf5 = PETSC_TRUE;
     }
@@ -367,6 +407,8 @@ PetscErrorCode SPHSetFromOptions(SPH sph)
   }
   for (PetscInt b = 0; b < sph->nbodies; b++) {
     PetscCheck(sph->bodies[b].name[0], comm, PETSC_ERR_ARG_WRONG, "-sph_bodies: body %" PetscInt_FMT " has an empty name", b);
+    for (const char *c = sph->bodies[b].name; *c; c++) /* the name is the prefix of the body's options */
+      PetscCheck(isalnum((unsigned char)*c) || *c == '_', comm, PETSC_ERR_ARG_WRONG, "-sph_bodies: the body name %s has a character other than a letter, a digit or _", sph->bodies[b].name);
     for (PetscInt c = 0; c < b; c++) PetscCheck(strcmp(sph->bodies[b].name, sph->bodies[c].name), comm, PETSC_ERR_ARG_WRONG, "-sph_bodies lists the body %s twice", sph->bodies[b].name);
   }
   for (PetscInt k = 0; k < sph->nshapes; k++) {
@@ -416,8 +458,9 @@ PetscErrorCode SPHSetFromOptions(SPH sph)
   PetscCall(TSSetRHSFunction(sph->ts, NULL, SPHRHSFunction_Private, sph));
   PetscCall(TSSetExactFinalTime(sph->ts, TS_EXACTFINALTIME_MATCHSTEP));
   PetscCall(TSSetMaxTime(sph->ts, PETSC_MAX_REAL));
+  PetscCall(SPHValidateTSType_Private(sph));
   PetscCall(TSSetFromOptions(sph->ts));
-
+  PetscCall(SPHValidateOptions_Private(sph));
   PetscFunctionReturn(0);
 }
 
@@ -429,6 +472,7 @@ PetscErrorCode SPHSetUp(SPH sph)
   PetscValidHeaderSpecific(sph, SPH_CLASSID, 1);
   if (sph->setupcalled) PetscFunctionReturn(0);
   PetscCheck(sph->nbodies > 0, comm, PETSC_ERR_ORDER, "Call SPHSetFromOptions() before SPHSetUp()");
+  if (sph->options_strict) PetscCall(SPHOptionsCheckUnused(comm));
   PetscCall(PetscLogEventBegin(SPH_Setup, 0, 0, 0, 0));
   sph->has_solid = 0;
   for (PetscInt b = 0; b < sph->nbodies; b++)
@@ -473,6 +517,7 @@ PetscErrorCode SPHSetUp(SPH sph)
     PetscCall(SPHGetDiagnostics(sph, &dg));
     if (!sph->restart_file[0]) sph->mass0 = dg.mass;
   }
+  PetscCall(SPHValidateSetUp_Private(sph));
   PetscCall(SPHProbeSetUp_Private(sph));
   PetscCall(PetscTime(&sph->wall_start));
   sph->setupcalled = PETSC_TRUE;

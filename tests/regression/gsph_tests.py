@@ -401,7 +401,8 @@ def test_soil_at_rest():
     time step, and with velocity damping; the free-slip column used to start bouncing (0.24 J,
     3e-3 of it, within 0.5 s) before the wall mirrored the normal velocity for solids."""
     pe = 0.2 * 0.2 * 1850 * 9.81 * 0.1
-    elastic = ["-soil_material", "elastic", "-soil_geostatic", "true"]
+    # the case file's Drucker-Prager keys are left unread by the elastic soil: not refused here
+    elastic = ["-soil_material", "elastic", "-soil_geostatic", "true", "-sph_options_strict", "0"]
     variants = [("free-slip", []), ("no-slip", ["-box_wall_slip", "noslip"]), ("free-slip, elastic", elastic),
                 ("free-slip, half dt", ["-sph_cfl", "0.25"]), ("free-slip, damped", ["-sph_damping_coefficient", "5", "-sph_damping_end_time", "0.5"])]
     for name, extra in variants:
@@ -515,7 +516,8 @@ def test_periodic():
     unwrapped across the seams (1.5, 0.6) m, all particles kept."""
     rho, gx, gy, E, nu, H = 1850.0, 4.905, -8.495709211, 1.0e7, 0.3, 1.0
     G = E / (2 * (1 + nu))
-    el = ["-soil_material", "elastic", "-soil_geostatic", "false"]
+    # the case file's Drucker-Prager keys are left unread by the elastic soil: not refused here
+    el = ["-soil_material", "elastic", "-soil_geostatic", "false", "-sph_options_strict", "0"]
     d0 = fresh("periodic_layer")
     S = slope_layer(d0, el)
     ids, x, sig, u = solid_state_by_id(d0)
@@ -574,7 +576,7 @@ def test_periodic():
         d = fresh("periodic_block_%d" % ranks)
         s = os.path.join(d, "summary.json")
         run(case("infinite_slope2d.yaml") + ["-sph_periodic", "x,y", "-sph_domain_lower", "0,0", "-sph_domain_upper", "1,1", "-sph_bodies", "soil", "-sph_gravity", "0,0",
-                                             "-soil_velocity", "%r,%r" % v, "-soil_material", "elastic", "-sph_kinetic_damping", "false", "-sph_damping_end_time", "0",
+                                             "-soil_velocity", "%r,%r" % v, "-soil_material", "elastic", "-sph_options_strict", "0", "-sph_kinetic_damping", "false", "-sph_damping_end_time", "0",
                                              "-sph_end_time", repr(t), "-sph_probe", "0.525,0.525", "-sph_fos_control_point", "0.5,0.5", "-sph_output_format", "hdf5",
                                              "-sph_output_interval", "10", "-sph_output_dir", d, "-sph_summary", s, "-sph_monitor", "0"], ranks=ranks)
         S = summary(s)
@@ -780,6 +782,254 @@ def test_restart():
         print("%d rank(s): restart from step 80 equals the uninterrupted run at step 160 bit for bit (t = %.17g)" % (ranks, a[4]))
 
 
+def vtk_reader_errors(reader, path):
+    """Read path with a VTK XML reader; the errors VTK reports (it prints them, it does not raise)."""
+    errors = []
+    reader.AddObserver("ErrorEvent", lambda obj, ev: errors.append("VTK cannot read %s" % path))
+    reader.SetFileName(path)
+    reader.Update()
+    return errors, reader.GetOutput()
+
+
+def check_output_files(d):
+    """Every file a reader can see in an output directory (not the *.tmp ones) parses, and every
+    file an index names exists: particles.pvd and its .pvtu (VTK's reader, every piece), the .vtu
+    pieces (VTK's reader: their point count as declared), particles.xmf and its .h5 files (h5py:
+    every dataset read, npoints rows), the checkpoints (checksum trailer, h5py). A list of problems."""
+    import xml.etree.ElementTree as ET
+    sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+    import bad_inputs
+    from vtkmodules.vtkIOXML import vtkXMLPUnstructuredGridReader, vtkXMLUnstructuredGridReader
+    bad = []
+    for root, _, files in os.walk(d):
+        for f in files:
+            p = os.path.join(root, f)
+            if f.endswith(".tmp"):
+                continue
+            try:
+                if f.endswith(".pvd"):
+                    for ds in ET.parse(p).getroot().iter("DataSet"):
+                        if not os.path.exists(os.path.join(d, ds.get("file"))):
+                            bad.append("%s names %s, which does not exist" % (p, ds.get("file")))
+                elif f.endswith(".pvtu"):
+                    for pc in ET.parse(p).getroot().iter("Piece"):
+                        if not os.path.exists(os.path.join(d, pc.get("Source"))):
+                            bad.append("%s names %s, which does not exist" % (p, pc.get("Source")))
+                    errs, out = vtk_reader_errors(vtkXMLPUnstructuredGridReader(), p)
+                    bad += errs
+                    if out.GetPointData().GetArray("stress") is None:
+                        bad.append("%s: no stress array" % p)
+                elif f.endswith(".vtu"):
+                    with open(p, "rb") as fp:
+                        head = fp.read(400).decode("latin-1")
+                    n = int(head.split('NumberOfPoints="')[1].split('"')[0])
+                    errs, out = vtk_reader_errors(vtkXMLUnstructuredGridReader(), p)
+                    bad += errs
+                    if out.GetNumberOfPoints() != n or out.GetPointData().GetArray("density").GetNumberOfTuples() != n:
+                        bad.append("%s: %d points read, %d declared" % (p, out.GetNumberOfPoints(), n))
+                elif f.endswith(".xmf"):
+                    for item in ET.parse(p).getroot().iter("DataItem"):
+                        h5 = item.text.strip().split(":")[0]
+                        if not os.path.exists(os.path.join(d, h5)):
+                            bad.append("%s names %s, which does not exist" % (p, h5))
+                elif f.startswith("checkpoint_") and f.endswith(".h5"):
+                    with open(p, "rb") as fp:
+                        data = fp.read()
+                    import struct
+                    if data[-8:] != b"GSPHEND1" or struct.unpack("<QQ", data[-24:-8]) != (len(data) - 32, bad_inputs.trailer_hash(data[:-32])):
+                        bad.append("%s: the checksum trailer does not match" % p)
+                    with h5py.File(p, "r") as h:
+                        h["/particles/state"][...]
+                elif f.endswith(".h5"):
+                    with h5py.File(p, "r") as h:
+                        n = int(np.ravel(h.attrs["npoints"])[0])
+                        def visit(name, o):
+                            if isinstance(o, h5py.Dataset) and np.asarray(o).shape[0] != n:
+                                bad.append("%s: %s has %d rows, npoints is %d" % (p, name, o.shape[0], n))
+                        h.visititems(visit)
+            except Exception as e:  # a file that does not parse at all
+                bad.append("%s: %s" % (p, e))
+    return bad
+
+
+def test_crash_safety():
+    """Runs killed with SIGKILL at random moments (fixed seed), at 1 and 2 ranks, while they write
+    output every few steps and checkpoints: after every kill each file a reader can see parses and
+    every file an index names exists (check_output_files); the run restarted in the same directory
+    from its newest checkpoint (or from the start if it had none) ends bit for bit where an
+    uninterrupted run ends, and leaves no temporary file behind (the stale ones of the killed run
+    are removed)."""
+    import random
+    import signal
+    import time
+    rng = random.Random(14)
+    nsteps = 100
+    common = ["-sph_dp", "0.0146", "-sph_max_steps", str(nsteps), "-sph_end_time", "1", "-sph_output_interval", "0.002",
+              "-sph_checkpoint_interval", "15", "-sph_monitor", "0"]
+    kills = 0
+    for ranks, nkill in ((1, 10), (2, 5)):
+        ref = fresh("crash_ref%d" % ranks)
+        t0 = time.time()
+        run(case("dambreak2d.yaml") + common + ["-sph_output_dir", ref], ranks=ranks)
+        wall = time.time() - t0
+        a = state_by_id(last_h5(ref))
+        for k in range(nkill):
+            d = fresh("crash_%d_%d" % (ranks, k))
+            cmd = [A.gsph] + case("dambreak2d.yaml") + common + ["-sph_output_dir", d]
+            if ranks > 1:
+                cmd = [A.mpiexec, "--allow-run-as-root", "--oversubscribe", "--bind-to", "none", "-n", str(ranks)] + cmd
+            env = dict(os.environ, OMP_NUM_THREADS="1", OMPI_MCA_rmaps_base_oversubscribe="1")
+            delay = rng.uniform(0.15, 0.95) * wall  # a moment of the run (the kill lands wherever the run is)
+            p = subprocess.Popen(cmd, cwd=A.work, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
+            t0 = time.time()
+            while p.poll() is None and time.time() - t0 < delay:
+                time.sleep(0.01)
+            killed = p.poll() is None
+            if killed:
+                os.killpg(p.pid, signal.SIGKILL)
+                kills += 1
+            p.wait()
+            tmp = [f for _, _, fs in os.walk(d) for f in fs if f.endswith(".tmp")]
+            bad = check_output_files(d)
+            if bad:
+                fail("%d rank(s), kill %d after %.2f s: %s" % (ranks, k, delay, "; ".join(bad[:5])))
+            chks = sorted(f for f in os.listdir(d) if f.startswith("checkpoint_") and f.endswith(".h5")) if os.path.isdir(d) else []
+            chks = [f for f in chks if int(f[11:19]) < nsteps]
+            if killed and chks:
+                run(case("dambreak2d.yaml") + common + ["-sph_output_dir", d, "-sph_restart", os.path.join(d, chks[-1])], ranks=ranks)
+            elif killed:
+                run(case("dambreak2d.yaml") + common + ["-sph_output_dir", d], ranks=ranks)
+            b = state_by_id(last_h5(d))
+            for i, name in enumerate(["id", "position", "velocity", "density", "time"]):
+                if not np.array_equal(np.asarray(a[i]), np.asarray(b[i])):
+                    fail("%d rank(s), kill %d: after the restart from %s, %s differs from the uninterrupted run" % (ranks, k, chks[-1] if chks else "the start", name))
+            if not killed:
+                print("%d rank(s): not killed at %.2f s (the run had ended); its files parse and it ends where the uninterrupted run ends" % (ranks, delay))
+                continue
+            left = [f for _, _, fs in os.walk(d) for f in fs if f.endswith(".tmp")]
+            bad = check_output_files(d)
+            if left or bad:
+                fail("%d rank(s), kill %d: after the restart: temporary files %s, problems %s" % (ranks, k, left, bad[:5]))
+            print("%d rank(s): killed at %.2f s (%d temporary files left), every visible file parses; restarted from %s: bit for bit the uninterrupted run"
+                  % (ranks, delay, len(tmp), chks[-1] if chks else "the start"))
+    if kills < 8:
+        fail("only %d of the runs were killed before they ended" % kills)
+    print("%d runs killed; each one's files parse and its restart equals the uninterrupted run bit for bit" % kills)
+
+
+def test_viewers():
+    """Stress as the viewers read it, on the 2-rank output of a 2D and a 3D soil at rest under
+    gravity (the geostatic start: sigma_v = -rho g depth, sigma_h = K0 sigma_v with Jaky's K0):
+    - VTK: particles.pvd -> .pvtu -> .vtu read with VTK's own readers (python3-vtk9); the stress
+      array has 6 components named XX YY ZZ XY YZ XZ, its vertical component (YY in 2D, ZZ in 3D) is
+      -rho g depth and the horizontal ones K0 times it, and every value equals the HDF5 file's;
+    - XDMF, checked strictly against the HDF5 datasets (Debian's VTK has no XDMF reader): every
+      DataItem's dimensions and number type are those of its dataset, every attribute's type fits its
+      components (Scalar 1, Vector 3, Tensor 9; no Tensor6, whose expansion the XDMF readers do in
+      another order); the stress Tensor is the full symmetric matrix row by row, so its component 4
+      (yy) equals VTK's YY and its off-diagonal pairs are equal; times and positions agree."""
+    import xml.etree.ElementTree as ET
+    from vtkmodules.vtkIOXML import vtkXMLPUnstructuredGridReader
+    from vtkmodules.util.numpy_support import vtk_to_numpy
+    for name, dp, rho, phi, dim in (("aluminium_bars2d.yaml", 0.01, 2650.0, 19.8, 2), ("soil_collapse3d.yaml", 0.02, None, None, 3)):
+        d = fresh("viewers_%dd" % dim)
+        run(case(name) + ["-sph_dp", str(dp), "-sph_max_steps", "6", "-sph_output_interval", "1e-9", "-sph_output_dir", d, "-sph_monitor", "0"], ranks=2)
+        text = open(os.path.join(A.examples, name)).read()
+        if rho is None:  # the soil's density and friction angle from the case file
+            soil = text.split("\nsoil:")[1]
+            rho = float(soil.split("density:")[1].split()[0])
+            phi = float(soil.split("friction_angle:")[1].split()[0])
+        k0 = 1 - math.sin(math.radians(phi))
+        g = 9.81
+        pvd = ET.parse(os.path.join(d, "particles.pvd")).getroot()
+        sets = list(pvd.iter("DataSet"))
+        xmf = ET.parse(os.path.join(d, "particles.xmf")).getroot()
+        grids = [gr for gr in xmf.iter("Grid") if gr.get("GridType") == "Uniform"]
+        if len(grids) != len(sets) or len(sets) < 2:
+            fail("%s: %d XDMF grids, %d VTK steps" % (name, len(grids), len(sets)))
+        for step, (ds, gr) in enumerate(zip(sets, grids)):
+            errs, out = vtk_reader_errors(vtkXMLPUnstructuredGridReader(), os.path.join(d, ds.get("file")))
+            if errs:
+                fail("; ".join(errs))
+            pd = out.GetPointData()
+            st = pd.GetArray("stress")
+            if st is None or st.GetNumberOfComponents() != 6 or [st.GetComponentName(i) for i in range(6)] != ["XX", "YY", "ZZ", "XY", "YZ", "XZ"]:
+                fail("%s: the VTK stress array is not the named symmetric tensor XX YY ZZ XY YZ XZ" % name)
+            vid = vtk_to_numpy(pd.GetArray("id")).astype(np.int64)
+            vs = vtk_to_numpy(st)[np.argsort(vid)]
+            vx = vtk_to_numpy(out.GetPoints().GetData())[np.argsort(vid)]
+            vkind = vtk_to_numpy(pd.GetArray("kind"))[np.argsort(vid)]
+            h5 = os.path.join(d, "h5", "particles_%06d.h5" % step)
+            with h5py.File(h5, "r") as h:
+                N = int(np.ravel(h.attrs["npoints"])[0])
+                hid = np.asarray(h["/particle_fields/id"]).ravel().astype(np.int64)
+                o = np.argsort(hid)
+                hs, ht = np.asarray(h["/particle_fields/stress"])[o], np.asarray(h["/particle_fields/stress_tensor"])[o]
+                hx = np.asarray(h["/particles/position"])[o]
+                if abs(float(np.ravel(h.attrs["time"])[0]) - float(ds.get("timestep"))) > 1e-15 or abs(float(gr.find("Time").get("Value")) - float(ds.get("timestep"))) > 1e-15:
+                    fail("%s step %d: the times of the pvd, the xmf and the h5 differ" % (name, step))
+                # the XDMF, strictly against the datasets
+                if int(gr.find("Topology").get("NumberOfElements")) != N or len(vid) != N:
+                    fail("%s step %d: the XDMF topology has %s elements, the h5 file %d points, VTK %d" % (name, step, gr.find("Topology").get("NumberOfElements"), N, len(vid)))
+                for item in gr.iter("DataItem"):
+                    f, dset = item.text.strip().split(":")
+                    if os.path.join(d, f) != h5:
+                        fail("%s step %d: a DataItem names %s" % (name, step, f))
+                    shape = tuple(int(v) for v in item.get("Dimensions").split())
+                    data = h[dset]
+                    kind = {"Float": "f", "Int": "i"}[item.get("NumberType")]
+                    if tuple(data.shape) != shape and not (len(shape) == 1 and data.shape == (shape[0], 1)) or data.dtype.kind != kind or data.dtype.itemsize != int(item.get("Precision")):
+                        fail("%s step %d: DataItem %s is %s %s%s, the dataset %s %s" % (name, step, dset, shape, kind, item.get("Precision"), data.shape, data.dtype))
+                for at in gr.iter("Attribute"):
+                    shape = tuple(int(v) for v in at.find("DataItem").get("Dimensions").split())
+                    nc = shape[1] if len(shape) > 1 else 1
+                    if {"Scalar": 1, "Vector": 3, "Tensor": 9}.get(at.get("AttributeType"), -1) != nc:
+                        fail("%s: XDMF attribute %s is %s with %d components" % (name, at.get("Name"), at.get("AttributeType"), nc))
+                sat = [at for at in gr.iter("Attribute") if at.get("Name") == "stress"][0]
+                if sat.get("AttributeType") != "Tensor" or not sat.find("DataItem").text.strip().endswith("/particle_fields/stress_tensor"):
+                    fail("%s: the XDMF stress is not the full Tensor" % name)
+            if not (np.array_equal(vs, hs) and np.array_equal(vx, hx)):
+                fail("%s step %d: VTK's stress or positions differ from the HDF5 file's" % (name, step))
+            for c9, c6 in ((0, 0), (4, 1), (8, 2), (1, 3), (3, 3), (5, 4), (7, 4), (2, 5), (6, 5)):
+                if not np.array_equal(ht[:, c9], vs[:, c6]):
+                    fail("%s step %d: XDMF tensor component %d is not VTK's %s" % (name, step, c9, ["XX", "YY", "ZZ", "XY", "YZ", "XZ"][c6]))
+            if step == 0:
+                soil = vkind == 2
+                v, hcomp = (1, 0) if dim == 2 else (2, 0)
+                top = vx[soil, v].max() + dp / 2
+                sv = -rho * g * (top - vx[soil, v])
+                ev = np.max(np.abs(vs[soil, v] - sv)) / (rho * g * top)
+                eh = np.max(np.abs(vs[soil, hcomp] - k0 * sv)) / (rho * g * top)
+                print("%s: geostatic start, max error of the vertical stress (%s) %.1e and of the horizontal (XX) %.1e of rho g H" % (name, ["XX", "YY", "ZZ"][v], ev, eh))
+                if ev > 1e-9 or eh > 1e-9:
+                    fail("%s: the VTK stress components are not in the order XX YY ZZ XY YZ XZ (vertical %s, horizontal XX)" % (name, ["XX", "YY", "ZZ"][v]))
+        print("%s: %d steps, 2 ranks: VTK (pvd, pvtu, vtu) and XDMF (strictly against the h5 datasets) give the same stress, XY max %.3g Pa"
+              % (name, len(sets), float(np.max(np.abs(vs[:, 3])))))
+
+
+def test_malloc_dump():
+    """PETSc's -malloc_dump (with -malloc_debug, which traces PetscMalloc) lists nothing at exit:
+    fluid with output and checkpoints at 1 and 2 ranks, a restart, soils (Drucker-Prager,
+    Mohr-Coulomb), shapes read from STL and height-map files, and runs refused at set-up."""
+    d = fresh("malloc")
+    m = ["-malloc_debug", "-malloc_dump"]
+    runs = [(case("dambreak2d.yaml") + ["-sph_dp", "0.0146", "-sph_max_steps", "10", "-sph_output_interval", "1e-9", "-sph_checkpoint_interval", "5", "-sph_output_dir", d, "-sph_summary", os.path.join(d, "s.json")], 1),
+            (case("dambreak2d.yaml") + ["-sph_dp", "0.0146", "-sph_max_steps", "10", "-sph_output_interval", "1e-9", "-sph_checkpoint_interval", "5", "-sph_output_dir", d + "2"], 2),
+            (case("dambreak2d.yaml") + ["-sph_dp", "0.0146", "-sph_max_steps", "12", "-sph_output_interval", "1e-9", "-sph_output_dir", d, "-sph_restart", os.path.join(d, "checkpoint_00000010.h5")], 1),
+            (case("aluminium_bars2d.yaml") + ["-sph_dp", "0.01", "-sph_max_steps", "5", "-sph_output_interval", "1e-9", "-sph_output_dir", d + "_bars", "-sph_probe", "0.1,0.05", "-sph_summary", os.path.join(d, "b.json")], 1),
+            (case("slope2d.yaml") + ["-sph_dp", "0.01", "-sph_max_steps", "3", "-sph_output_interval", "0"], 1),
+            (case("dambreak_pier3d.yaml") + ["-sph_dp", "0.0146", "-sph_max_steps", "2", "-sph_output_interval", "0"], 1),
+            (case("embankment3d.yaml") + ["-sph_dp", "0.04", "-sph_max_steps", "2", "-sph_output_interval", "0"], 1)]
+    refused = [(case("dambreak2d.yaml") + ["-sph_end_tme", "1"], 1), (case("dambreak2d.yaml") + ["-sph_restart", os.path.join(A.work, "no_such.h5")], 1),
+               (case("aluminium_bars2d.yaml") + ["-bars_friction_angle", "95"], 1)]
+    for args, ranks in runs + refused:
+        p = run(args + m, ranks=ranks, check=(args, ranks) in runs)
+        leaks = [l for l in p.stderr.splitlines() if "bytes" in l and "()" in l]
+        print("%-48s %d rank(s): exit %d, %d unfreed blocks" % (" ".join(args[1:2] + args[2:4]), ranks, p.returncode, len(leaks)))
+        if leaks:
+            fail("-malloc_dump lists unfreed memory: " + "; ".join(leaks[:5]))
+
+
 def test_output():
     """VTK and HDF5/XDMF series parse and hold N values per field; 2 ranks write one piece each."""
     d = fresh("output")
@@ -810,132 +1060,63 @@ def test_output():
 
 
 def digest(d):
+    """A hash of a directory tree: every directory's and file's path and every file's bytes."""
     h = hashlib.sha256()
-    for root, _, files in sorted(os.walk(d)):
+    for root, dirs, files in sorted(os.walk(d)):
+        h.update(os.path.relpath(root, d).encode() + b"/\0" + "\0".join(sorted(dirs)).encode())
         for f in sorted(files):
             with open(os.path.join(root, f), "rb") as fp:
-                h.update(f.encode() + fp.read())
+                h.update(f.encode() + b"\0" + fp.read())
     return h.hexdigest()
 
 
+def error_lines(p, ranks):
+    """The stderr lines of a failed run, less mpiexec's own notice of a rank's exit status (the
+    blocks between its lines of dashes)."""
+    lines, inside = [], False
+    for l in p.stderr.splitlines():
+        if ranks > 1 and l.startswith("-----"):
+            inside = not inside
+            continue
+        if l.strip() and not inside:
+            lines.append(l)
+    return lines
+
+
 def test_bad_input():
-    """Each bad input: exit status non-zero, one line naming the option and value, output intact."""
+    """The catalogue of bad inputs (tests/regression/bad_inputs.py: options, case files, geometry,
+    restart files), each pointed at an existing output directory: exit status 1, exactly one line
+    "gsph: error: ..." naming the option or the file, and the directory byte for byte unchanged (no
+    file changed, added or removed). Then a blow-up during a run: the error names the particle and
+    the step, the checkpoint already there is intact and the output written so far parses."""
+    sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+    import bad_inputs
     d = fresh("bad")
     run(case("dambreak2d.yaml") + ["-sph_dp", "0.0146", "-sph_max_steps", "4", "-sph_output_interval", "1e-9",
                                    "-sph_output_dir", d, "-sph_checkpoint_interval", "2"])
+    ds = fresh("bad_soil")
+    run(case("aluminium_bars2d.yaml") + ["-sph_dp", "0.01", "-sph_max_steps", "2", "-sph_output_interval", "0", "-sph_output_dir", ds, "-sph_checkpoint_interval", "2"])
+    d3 = fresh("bad_3d")
+    run(case("dambreak3d.yaml") + ["-sph_dp", "0.0146", "-sph_max_steps", "2", "-sph_output_interval", "0", "-sph_output_dir", d3, "-sph_checkpoint_interval", "2"])
+    ck = {"fluid": os.path.join(d, "checkpoint_00000004.h5"), "soil": os.path.join(ds, "checkpoint_00000002.h5"), "3d": os.path.join(d3, "checkpoint_00000002.h5")}
     before = digest(d)
-    bad_yaml = os.path.join(A.work, "bad.yaml")
-    with open(bad_yaml, "w") as fp:
-        fp.write("sph:\n  dim: 2\n  bodies: [water\n   end_time: : 1\n")
-    c = case("dambreak2d.yaml") + ["-sph_dp", "0.0146", "-sph_output_dir", d, "-sph_max_steps", "3"]
-    cases = [
-        (c + ["-sph_kernel_type", "bogus"], "bogus"),
-        (c + ["-sph_cfl", "1.5"], "-sph_cfl 1.5"),
-        (c + ["-sph_cfl", "0"], "-sph_cfl 0"),
-        (c + ["-water_density", "-5"], "-water_density -5"),
-        (c + ["-sph_h_factor", "0"], "h_factor 0"),
-        (c + ["-water_dp", "-0.01"], "-water_dp"),
-        (c + ["-water_upper", "0.146,0.9"], "outside the domain"),
-        (c + ["-sph_dim", "4"], "-sph_dim 4"),
-        (case("dambreak2d.yaml") + ["-sph_output_dir", d, "-water_sound_speed", "0"], "-water_sound_speed 0"),
-        (["-options_file_yaml", bad_yaml], "bad.yaml"),
-        (c + ["-sph_restart", os.path.join(A.work, "no_such_checkpoint.h5")], "no_such_checkpoint.h5"),
-        (c + ["-sph_output_format", "vtx"], "vtx"),
-        (c + ["-water_material", "honey"], "honey"),
-        (c + ["-tank_wall_slip", "sticky"], "sticky"),
-    ]
-    # soil (Drucker-Prager) parameters
-    a = case("aluminium_bars2d.yaml") + ["-sph_dp", "0.01", "-sph_output_dir", d, "-sph_max_steps", "3"]
-    cases += [
-        (a + ["-bars_friction_angle", "95"], "-bars_friction_angle 95"),
-        (a + ["-bars_friction_angle", "-1"], "-bars_friction_angle -1"),
-        (a + ["-bars_dilatancy_angle", "30"], "-bars_dilatancy_angle 30"),
-        (a + ["-bars_cohesion", "-5"], "-bars_cohesion -5"),
-        (a + ["-bars_poisson_ratio", "0.5"], "-bars_poisson_ratio 0.5"),
-        (a + ["-bars_bulk_modulus", "0"], "-bars_bulk_modulus 0"),
-        (a + ["-bars_youngs_modulus", "1e6"], "give exactly two"),
-        (a + ["-bars_material", "clay"], "clay"),
-        (a + ["-sph_probe", "0.1"], "-sph_probe has 1 values"),
-        (a + ["-bars_k0", "-1"], "-bars_k0 -1"),
-        (a + ["-sph_artificial_stress", "2"], "-sph_artificial_stress 2"),
-        (a + ["-sph_hourglass", "-0.5"], "-sph_hourglass -0.5"),
-        (a + ["-sph_failure_plastic_strain", "-0.1"], "-sph_failure_plastic_strain -0.1"),
-        (a + ["-bars_fixed", "-bars_velocity", "0.1,0"], "-bars_velocity[0] is 0.1"),
-        (a + ["-ts_type", "bogus_integrator"], "bogus_integrator"),
-    ]
-    for drop, want in [("  material: druckerprager\n", "without a material"), ("  cohesion: 0\n", "-bars_cohesion"),
-                       ("  friction_angle: 19.8\n", "-bars_friction_angle")]:
-        f = os.path.join(A.work, "soil_missing_%d.yaml" % len(cases))
-        with open(os.path.join(A.examples, "aluminium_bars2d.yaml")) as fp:
-            text = fp.read()
-        if drop not in text:
-            fail("test set-up: %r not in aluminium_bars2d.yaml" % drop)
-        with open(f, "w") as fp:
-            fp.write(text.replace(drop, ""))
-        cases.append((["-options_file_yaml", f, "-sph_dp", "0.01", "-sph_output_dir", d], want))
-    # geometry (the shapes of src/case/geometry.cpp, gsph::geom): bad polygons, STL files that are
-    # open, non-manifold, missing; shapes outside the domain; overlapping bodies; bad body lists
-    def stl(name, tris):
-        path = os.path.join(A.work, name)
-        with open(path, "w") as fp:
-            fp.write("solid t\n")
-            for t in tris:
-                fp.write("facet normal 0 0 0\nouter loop\n" + "".join("vertex %g %g %g\n" % v for v in t) + "endloop\nendfacet\n")
-            fp.write("endsolid t\n")
-        return path
-    def cube(o):
-        v = [(o[0] + (i & 1), o[1] + ((i >> 1) & 1), o[2] + ((i >> 2) & 1)) for i in range(8)]
-        quads = [(0, 2, 3, 1), (4, 5, 7, 6), (0, 1, 5, 4), (2, 6, 7, 3), (0, 4, 6, 2), (1, 3, 7, 5)]
-        return [(v[a], v[b], v[c]) for a, b, c, d in quads] + [(v[a], v[c], v[d]) for a, b, c, d in quads]
-    open_box = stl("open_box.stl", cube((0, 0, 0))[:-2])
-    nonmanifold = stl("nonmanifold.stl", cube((0, 0, 0)) + cube((1, 1, 0)))
-    sl = case("slope2d.yaml") + ["-sph_dp", "0.01", "-sph_output_dir", d, "-sph_max_steps", "3"]
-    pr = case("dambreak_pier3d.yaml") + ["-sph_dp", "0.0146", "-sph_output_dir", d, "-sph_max_steps", "3"]
-    em = case("embankment3d.yaml") + ["-sph_dp", "0.04", "-sph_output_dir", d, "-sph_max_steps", "3"]
-    cases += [
-        (sl + ["-soil_vertices", "0,0,0.8,0,0,0.2,0.8,0.2"], "of the polygon intersect at (0.4, 0.1)"),
-        (sl + ["-soil_vertices", "0,0,0.8,0"], "-soil_vertices has 4 values"),
-        (sl + ["-soil_vertices", "0,0,0.4,0,0.8,0"], "-soil_vertices: "),
-        (sl + ["-soil_vertices", "0,0,0.9,0,0.9,0.2"], "body soil lies outside the domain"),
-        (sl + ["-soil_shape", "extrusion"], "-soil_shape extrusion is 3D"),
-        (sl + ["-soil_shape", "sphere", "-soil_center", "0.4,0.1"], "-soil_shape sphere needs -soil_radius"),
-        (sl + ["-soil_subtract", "rock"], "-soil_subtract rock"),
-        (sl + ["-soil_subtract", "soil"], "-soil_subtract names the body itself"),
-        (sl + ["-soil_shape", "bogus_shape"], "bogus_shape"),
-        (pr + ["-pier_file", open_box, "-pier_scale", "0.05"], "the surface is not closed: 6 boundary edges"),
-        (pr + ["-pier_file", nonmanifold, "-pier_scale", "0.05"], "-pier_file: "),
-        (pr + ["-pier_file", os.path.join(A.work, "no_such.stl")], "-pier_file"),
-        (pr + ["-pier_translate", "0.64,0.15,0"], "body pier lies outside the domain"),
-        (pr + ["-pier_translate", "0.6,0.15,0"], "bodies tank and pier overlap"),
-        (pr + ["-pier_translate", "0.1,0.15,0"], "pier and water overlap"),
-        (pr + ["-pier_scale", "0"], "-pier_file: "),
-        (em + ["-soil_subtract", ""], "overlap: a particle of"),
-        (em + ["-ground_file", os.path.join(A.work, "no_such_ground.txt")], "-ground_file"),
-        (em + ["-soil_shape", "polygon"], "-soil_shape polygon is 2D"),
-        (em + ["-soil_extrusion_axis", "w"], "-soil_extrusion_axis"),
-        (c + ["-water_lower", "-0.01,0"], "bodies water and tank overlap"),
-        (c + ["-sph_bodies", "water,tank,water"], "lists the body water twice"),
-        (c + ["-sph_bodies", "tank"], "every body is a wall"),
-    ]
-    # a missing required parameter
-    nodens = os.path.join(A.work, "nodensity.yaml")
-    with open(os.path.join(A.examples, "dambreak2d.yaml")) as fp:
-        text = fp.read().replace("  density: 1000\n  sound_speed", "  sound_speed")
-    with open(nodens, "w") as fp:
-        fp.write(text)
-    cases.append((["-options_file_yaml", nodens, "-sph_output_dir", d], "-water_density"))
+    cases = bad_inputs.cases(A, d, ck, case)
     nfail = 0
-    for args, want in cases:
-        p = run(args, check=False)
-        err = p.stderr.strip().splitlines()
-        gline = [l for l in err if l.startswith("gsph: error") or "ERROR" in l]
-        ok = p.returncode != 0 and any(want in l for l in err) and len(gline) >= 1
-        one = len([l for l in err if l.startswith("gsph: error")]) == 1 or "PETSC ERROR" in p.stderr
-        print("%-4s exit %d  %s" % ("ok" if ok and one else "BAD", p.returncode, (gline[0] if gline else p.stderr.strip()[:200])))
-        if not (ok and one):
-            nfail += 1
-        if digest(d) != before:
-            fail("bad input %s changed the existing output directory" % " ".join(args[-2:]))
+    # two runs at a time (the machine's cores), the directory checked after each pair
+    from concurrent.futures import ThreadPoolExecutor
+    with ThreadPoolExecutor(max_workers=2) as pool:
+        for k in range(0, len(cases), 2):
+            batch = cases[k:k + 2]
+            results = list(pool.map(lambda c: run(c[0], ranks=c[2], check=False), batch))
+            for (args, want, ranks), p in zip(batch, results):
+                err = error_lines(p, ranks)
+                ok = p.returncode == 1 and len(err) == 1 and err[0].startswith("gsph: error: ") and want.lower() in err[0].lower()
+                print("%-4s exit %d %s %s" % ("ok" if ok else "BAD", p.returncode, "[%d ranks]" % ranks if ranks > 1 else "", err[0] if len(err) == 1 else " | ".join(err)[:600]))
+                if not ok:
+                    print("     expected one line with: %s\n     arguments: %s" % (want, " ".join(args)))
+                    nfail += 1
+            if digest(d) != before:
+                fail("bad input %s changed the existing output directory" % " / ".join(" ".join(c[0]) for c in batch))
     # A blow-up during the run (an absurd fixed time step): the error names the particle and the
     # step, the exit status is 1, the checkpoint already there is intact and the output written so
     # far is complete (every file parses).
@@ -947,7 +1128,7 @@ def test_bad_input():
     p = run(case("dambreak2d.yaml") + ["-sph_dp", "0.0146", "-sph_output_dir", db, "-sph_output_interval", "1e-9", "-sph_dt", "0.01"], check=False)
     err = [l for l in p.stderr.splitlines() if l.startswith("gsph: error")]
     print("%-4s exit %d  %s" % ("ok" if p.returncode and err and "blow-up at step" in err[0] else "BAD", p.returncode, err[0] if err else p.stderr[:200]))
-    if not (p.returncode and len(err) == 1 and "blow-up at step" in err[0] and "particle id" in err[0]):
+    if not (p.returncode == 1 and len(err) == 1 and "blow-up at step" in err[0] and "particle id" in err[0] and "-sph_dt 0.01" in err[0]):
         nfail += 1
     with open(chk, "rb") as fp:
         if hashlib.sha256(fp.read()).hexdigest() != chk_before:
@@ -957,7 +1138,51 @@ def test_bad_input():
         fail("output written before the blow-up is incomplete: " + q.stdout + q.stderr)
     if nfail:
         fail("%d bad inputs were not reported as required" % nfail)
-    print("%d bad inputs rejected with a message naming the option; existing output intact" % len(cases))
+    print("%d bad inputs rejected (exit 1, one line naming the option or the file); existing output intact" % len(cases))
+
+
+def test_sanitizer_mpi():
+    """For the sanitizer build (ASan + UBSan): short runs through every part of the solver at 1 and
+    2 ranks (fluid with output and checkpoints, a restart that must continue bit for bit, soils of
+    both plastic models, an elastic beam with every solid option, shapes from STL and height-map
+    files, RK stepping) and every 8th entry of the bad-input catalogue (the option readers' error
+    paths, among them the EList values PETSc 3.18 overflows on): no sanitizer report, every good run
+    exits 0 and every bad one 1."""
+    sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+    import bad_inputs
+    d = fresh("san")
+    good = [(case("dambreak2d.yaml") + ["-sph_dp", "0.0146", "-sph_max_steps", "30", "-sph_output_interval", "1e-9", "-sph_checkpoint_interval", "15", "-sph_output_dir", d + "_a"], 2),
+            (case("dambreak2d.yaml") + ["-sph_dp", "0.0146", "-sph_max_steps", "30", "-sph_output_interval", "1e-9", "-sph_output_dir", d + "_b", "-sph_restart", os.path.join(d + "_a", "checkpoint_00000015.h5")], 2),
+            (case("aluminium_bars2d.yaml") + ["-sph_dp", "0.01", "-sph_max_steps", "10", "-sph_output_interval", "0", "-sph_summary", os.path.join(A.work, "san.json"), "-sph_probe", "0.1,0.05"], 2),
+            (case("aluminium_bars2d.yaml") + ["-sph_dp", "0.01", "-sph_max_steps", "5", "-sph_output_interval", "0", "-bars_material", "mohrcoulomb"], 1),
+            (case("elastic_beam3d.yaml") + ["-sph_max_steps", "3", "-sph_output_interval", "0", "-sph_artificial_stress", "0.2", "-sph_gradient_correction"], 1),
+            (case("dambreak_pier3d.yaml") + ["-sph_dp", "0.0146", "-sph_max_steps", "2", "-sph_output_interval", "0"], 1),
+            (case("embankment3d.yaml") + ["-sph_dp", "0.04", "-sph_max_steps", "2", "-sph_output_interval", "0"], 2),
+            (case("dambreak2d.yaml") + ["-sph_dp", "0.0146", "-sph_max_steps", "5", "-sph_output_interval", "0", "-ts_type", "rk", "-ts_rk_type", "3", "-sph_kernel_type", "wendlandc2"], 1)]
+    reports = ("ERROR: AddressSanitizer", "runtime error:", "ERROR: LeakSanitizer", "UndefinedBehaviorSanitizer")
+    for args, ranks in good:
+        p = run(args + ["-sph_monitor", "0"], ranks=ranks, check=False)
+        bad = [l for l in p.stderr.splitlines() if any(r in l for r in reports)]
+        print("%-4s %d rank(s) exit %d: %s" % ("ok" if not bad and p.returncode == 0 else "BAD", ranks, p.returncode, " ".join(args[1:2] + args[2:6])))
+        if bad or p.returncode:
+            fail("sanitizer report or failure: " + (bad[0] if bad else p.stderr[-2000:]))
+    a, b = state_by_id(last_h5(d + "_a")), state_by_id(last_h5(d + "_b"))
+    if not all(np.array_equal(np.asarray(x), np.asarray(y)) for x, y in zip(a, b)):
+        fail("the restart does not continue bit for bit")
+    run(case("dambreak2d.yaml") + ["-sph_dp", "0.0146", "-sph_max_steps", "4", "-sph_output_interval", "1e-9", "-sph_output_dir", d, "-sph_checkpoint_interval", "2"])
+    ds, d3 = fresh("san_soil"), fresh("san_3d")
+    run(case("aluminium_bars2d.yaml") + ["-sph_dp", "0.01", "-sph_max_steps", "2", "-sph_output_interval", "0", "-sph_output_dir", ds, "-sph_checkpoint_interval", "2"])
+    run(case("dambreak3d.yaml") + ["-sph_dp", "0.0146", "-sph_max_steps", "2", "-sph_output_interval", "0", "-sph_output_dir", d3, "-sph_checkpoint_interval", "2"])
+    ck = {"fluid": os.path.join(d, "checkpoint_00000004.h5"), "soil": os.path.join(ds, "checkpoint_00000002.h5"), "3d": os.path.join(d3, "checkpoint_00000002.h5")}
+    cases = bad_inputs.cases(A, d, ck, case)
+    chosen = cases[::8] + [c for c in cases if "-tank_wall_slip" in c[0] or "-sph_kernel_type" in c[0]]
+    for args, want, ranks in chosen:
+        p = run(args, ranks=ranks, check=False)
+        bad = [l for l in p.stderr.splitlines() if any(r in l for r in reports)]
+        err = error_lines(p, ranks)
+        if bad or p.returncode != 1 or len(err) != 1:
+            fail("bad input %s: exit %d, %s" % (" ".join(args), p.returncode, bad[0] if bad else " | ".join(err)))
+    print("%d good runs and %d bad inputs under the sanitizers: no report" % (len(good) + 3, len(chosen)))
 
 
 def test_examples():
@@ -995,6 +1220,32 @@ def test_ts_types():
         print("%-40s steps %4d  t %.6f  KE %.6e  mass change %.1e" % (" ".join(args), S["steps"], S["final_time"], S["kinetic_energy"], S["mass_relative_change"]))
         if abs(S["final_time"] - 0.02) > 1e-12 or abs(S["mass_relative_change"]) > 1e-12 or not S["kinetic_energy"] > 0:
             fail("-ts_type %s did not integrate the case" % " ".join(args))
+
+
+def test_arguments():
+    """Arguments reach PETSc as they are given (the driver no longer joins and re-splits them): an
+    output directory and a checkpoint path with spaces are used as named, "-sph_bodies 'water, tank'"
+    names both bodies, and the command line wins over the case file."""
+    base = fresh("args")
+    d = os.path.join(base, "out dir with spaces")
+    run(case("dambreak2d.yaml") + ["-sph_dp", "0.0146", "-sph_max_steps", "4", "-sph_output_interval", "1e-9", "-sph_checkpoint_interval", "2",
+                                   "-sph_output_dir", d, "-sph_bodies", "water, tank", "-sph_summary", os.path.join(d, "s 1.json")])
+    if sorted(os.listdir(base)) != ["out dir with spaces"]:
+        fail("the output went elsewhere: %s" % os.listdir(base))
+    if summary(os.path.join(d, "s 1.json"))["steps"] != 4:
+        fail("the run did not take its 4 steps")
+    with h5py.File(last_h5(d), "r") as h:
+        bodies = set(np.asarray(h["/particle_fields/body"]).ravel().astype(int).tolist())
+    if bodies != {0, 1}:
+        fail("-sph_bodies 'water, tank' gave the bodies %s" % sorted(bodies))
+    chk = os.path.join(d, "checkpoint_00000002.h5")
+    before = state_by_id(last_h5(d))
+    run(case("dambreak2d.yaml") + ["-sph_dp", "0.0146", "-sph_max_steps", "4", "-sph_output_interval", "1e-9", "-sph_output_dir", d,
+                                   "-sph_bodies", "water, tank", "-sph_restart", chk])
+    after = state_by_id(last_h5(d))
+    if not all(np.array_equal(np.asarray(x), np.asarray(y)) for x, y in zip(before, after)):
+        fail("the restart from %r does not continue bit for bit" % chk)
+    print("output in %r, bodies %s, restart from %r: ok" % (d, sorted(bodies), chk))
 
 
 def test_default_case():
