@@ -11,6 +11,7 @@ option(GSPH_BUILD_TESTS "Build the test suite" ON)
 option(GSPH_NATIVE "Compile for the build machine's CPU (-march=native)" OFF)
 
 include(GNUInstallDirs)
+set(CMAKE_INSTALL_RPATH ${CMAKE_INSTALL_FULL_LIBDIR}) # installed programs and the Python module find libgsph
 find_package(MPI REQUIRED COMPONENTS C CXX)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -21,13 +22,21 @@ find_package(HDF5 REQUIRED COMPONENTS C)   # petscviewerhdf5.h includes <hdf5.h>
 
 file(GLOB GSPH_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/*/*.cpp)
 list(FILTER GSPH_SOURCES EXCLUDE REGEX ".*/src/driver/.*")
-add_library(gsph ${GSPH_SOURCES})
+# The sources compile once, into an object library: libgsph is a shared library of those objects
+# (what the driver, applications and the Python module link), and the unit tests link the objects
+# themselves, since they reach internal functions (PETSC_INTERN) that the shared library hides.
+# -fno-semantic-interposition: calls inside the library stay direct and inlinable, as in a static one.
+add_library(gsph_objects OBJECT ${GSPH_SOURCES})
+set_target_properties(gsph_objects PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_include_directories(gsph_objects PUBLIC ${PROJECT_SOURCE_DIR}/include ${HDF5_INCLUDE_DIRS})
+target_link_libraries(gsph_objects PUBLIC PkgConfig::PETSC MPI::MPI_CXX OpenMP::OpenMP_CXX Eigen3::Eigen)
+target_compile_options(gsph_objects PRIVATE $<$<CXX_COMPILER_ID:GNU>:-Wall -Wno-unknown-pragmas -fno-semantic-interposition>)
+add_library(gsph SHARED $<TARGET_OBJECTS:gsph_objects>)
 add_library(GSPH::gsph ALIAS gsph)
 target_include_directories(gsph
   PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/gsph>
          ${HDF5_INCLUDE_DIRS})
 target_link_libraries(gsph PUBLIC PkgConfig::PETSC MPI::MPI_CXX OpenMP::OpenMP_CXX Eigen3::Eigen)
-target_compile_options(gsph PRIVATE $<$<CXX_COMPILER_ID:GNU>:-Wall -Wno-unknown-pragmas>)
 
 # CGAL >= 5.5 (header-only; Debian libcgal-dev) for the closed-mesh shapes of gsph::geom. Its headers
 # go on src/geometry/mesh.cpp alone: no other file compiles them, and neither the installed CMake
@@ -50,10 +59,11 @@ set_source_files_properties(${PROJECT_SOURCE_DIR}/src/geometry/mesh.cpp PROPERTI
   INCLUDE_DIRECTORIES "${GSPH_CGAL_INCLUDE_DIRS}"
   COMPILE_OPTIONS "$<$<CXX_COMPILER_ID:GNU>:-frounding-math>")
 target_link_libraries(gsph PRIVATE ${GSPH_MPFR_LIBRARY} ${GSPH_GMP_LIBRARY})
+target_link_libraries(gsph_objects INTERFACE ${GSPH_MPFR_LIBRARY} ${GSPH_GMP_LIBRARY})
 if(GSPH_NATIVE)
-  target_compile_options(gsph PRIVATE -march=native)
+  target_compile_options(gsph_objects PRIVATE -march=native)
 endif()
-set_target_properties(gsph PROPERTIES POSITION_INDEPENDENT_CODE ON VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
+set_target_properties(gsph PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
 
 add_executable(gsph_driver src/driver/gsph.cpp)
 set_target_properties(gsph_driver PROPERTIES OUTPUT_NAME gsph)
@@ -83,6 +93,11 @@ write_basic_package_version_file(${PROJECT_BINARY_DIR}/GSPHConfigVersion.cmake C
 install(FILES ${PROJECT_BINARY_DIR}/GSPHConfig.cmake ${PROJECT_BINARY_DIR}/GSPHConfigVersion.cmake
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/GSPH)
 install(FILES makefile.inc DESTINATION ${CMAKE_INSTALL_DATADIR}/gsph)
+
+option(GSPH_PYTHON "Build the Python module gsph (python/)" ON)
+if(GSPH_PYTHON)
+  add_subdirectory(python)
+endif()
 
 option(GSPH_BUILD_BENCH "Build the benchmark programs (bench/)" ON)
 if(GSPH_BUILD_BENCH)

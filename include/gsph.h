@@ -122,6 +122,22 @@ PETSC_EXTERN PetscErrorCode SPHAnalyzeOscillation(PetscInt, const PetscReal[], c
    The data are copied into a buffer owned by the solver, valid until the next call. */
 PETSC_EXTERN PetscErrorCode SPHGetParticleField(SPH, const char[], PetscInt *, PetscInt *, const PetscReal **);
 
+/* For applications and bindings. The end time (-sph_end_time) that SPHSolve runs to and SPHStep
+   stops at; it may be moved between calls (a run in stages). The particle fields by index: 0 is
+   "position", then the output fields in the order of the output files (SPHGetParticleField's names
+   and the material models' own). Where the owned particles' values of a field lie in the solver's
+   own arrays: n particles of bs components of the given type (PETSC_REAL, PETSC_INT64 for id,
+   PETSC_INT for body), particle p's component c at data[p * stride + c] (in elements of the type);
+   valid until the particles change (a step, SPHRemoveParticles, SPHAddParticleCopies), read-only.
+   A field computed on request (pressure, kind, rank, the stress and displacement of a case without
+   solids, a history output not kept in place by every body) has *data = NULL and bs = 0: use
+   SPHGetParticleField. */
+PETSC_EXTERN PetscErrorCode SPHSetEndTime(SPH, PetscReal);
+PETSC_EXTERN PetscErrorCode SPHGetEndTime(SPH, PetscReal *);
+PETSC_EXTERN PetscErrorCode SPHGetNumberOfParticleFields(SPH, PetscInt *);
+PETSC_EXTERN PetscErrorCode SPHGetParticleFieldName(SPH, PetscInt, const char *[]);
+PETSC_EXTERN PetscErrorCode SPHGetParticleFieldArray(SPH, const char[], PetscInt *, PetscInt *, PetscInt *, PetscDataType *, const void **);
+
 /* Topology changes between steps: remove owned particles by local index, or add particles that are
    copies of owned particle `src` displaced to new positions. Both are collective. */
 PETSC_EXTERN PetscErrorCode SPHRemoveParticles(SPH, PetscInt, const PetscInt[]);

@@ -5,10 +5,10 @@
 find_package(GTest REQUIRED)
 
 add_executable(gsph_unit main.cpp test_kernel.cpp test_eos.cpp test_solver.cpp test_solid.cpp test_integrator.cpp test_hourglass.cpp test_mohrcoulomb.cpp test_material.cpp test_geometry.cpp)
-target_link_libraries(gsph_unit PRIVATE gsph GTest::gtest)
+target_link_libraries(gsph_unit PRIVATE gsph_objects GTest::gtest) # the objects: the tests reach internal functions
 
 add_executable(gsph_halo_mpi main.cpp test_halo_mpi.cpp)
-target_link_libraries(gsph_halo_mpi PRIVATE gsph GTest::gtest)
+target_link_libraries(gsph_halo_mpi PRIVATE gsph_objects GTest::gtest)
 foreach(t gsph_unit gsph_halo_mpi)
   target_compile_options(${t} PRIVATE $<$<CXX_COMPILER_ID:GNU>:-Wall -Wextra -Wno-unknown-pragmas>)
 endforeach()
