@@ -11,7 +11,9 @@ option(GSPH_BUILD_TESTS "Build the test suite" ON)
 option(GSPH_NATIVE "Compile for the build machine's CPU (-march=native)" OFF)
 
 include(GNUInstallDirs)
-set(CMAKE_INSTALL_RPATH ${CMAKE_INSTALL_FULL_LIBDIR}) # installed programs and the Python module find libgsph
+# installed programs find the installed libgsph relative to themselves (any prefix, moved or not)
+file(RELATIVE_PATH GSPH_BIN_TO_LIB ${CMAKE_INSTALL_FULL_BINDIR} ${CMAKE_INSTALL_FULL_LIBDIR})
+set(CMAKE_INSTALL_RPATH "$ORIGIN/${GSPH_BIN_TO_LIB}")
 find_package(MPI REQUIRED COMPONENTS C CXX)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)

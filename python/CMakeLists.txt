@@ -33,5 +33,7 @@ add_custom_target(gsph_python_files ALL DEPENDS ${GSPH_PY_BUILD_FILES})
 
 set(GSPH_PYTHON_INSTALL_DIR lib/python${Python_VERSION_MAJOR}.${Python_VERSION_MINOR}/dist-packages CACHE STRING
     "Where cmake --install puts the Python package gsph, relative to the prefix")
+file(RELATIVE_PATH GSPH_PY_TO_LIB ${CMAKE_INSTALL_PREFIX}/${GSPH_PYTHON_INSTALL_DIR}/gsph ${CMAKE_INSTALL_FULL_LIBDIR})
+set_target_properties(gsph_python PROPERTIES INSTALL_RPATH "$ORIGIN/${GSPH_PY_TO_LIB}")
 install(TARGETS gsph_python LIBRARY DESTINATION ${GSPH_PYTHON_INSTALL_DIR}/gsph)
 install(FILES ${GSPH_PY_FILES} DESTINATION ${GSPH_PYTHON_INSTALL_DIR}/gsph)

@@ -19,3 +19,13 @@ endforeach()
 add_test(NAME install_application COMMAND bash ${PROJECT_SOURCE_DIR}/tests/install/run_install_test.sh
          ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}/tests/install ${PROJECT_BINARY_DIR}/tests/install_work)
 set_tests_properties(install_application PROPERTIES TIMEOUT 900)
+
+# The Python module and the Python tools (tests/python, pytest from Debian): each file one test.
+if(GSPH_PYTHON)
+  foreach(t solver mpi)
+    add_test(NAME python_${t} COMMAND ${GSPH_PYTHON} -m pytest -q -p no:cacheprovider --basetemp=${PROJECT_BINARY_DIR}/tests/pytest_${t}
+             ${PROJECT_SOURCE_DIR}/tests/python/test_${t}.py)
+    set_tests_properties(python_${t} PROPERTIES TIMEOUT 900 ENVIRONMENT
+      "OMP_NUM_THREADS=1;GSPH_BUILD=${PROJECT_BINARY_DIR};GSPH_DRIVER=$<TARGET_FILE:gsph_driver>;GSPH_MPIEXEC=${MPIEXEC_EXECUTABLE}")
+  endforeach()
+endif()

@@ -331,13 +331,16 @@ private:
     if (solver && !sph_) RaiseError("the solver has been destroyed");
     capture = Capture();
     PetscPushErrorHandler(CaptureHandler, NULL);
-    if (solver) PetscOptionsPush(options_);
+    /* pushed once: a monitor's call into its own solver runs inside the solver's outer call */
+    const bool push = solver && depth_++ == 0;
+    if (push) PetscOptionsPush(options_);
     PetscErrorCode ierr;
     if (release) {
       py::gil_scoped_release nogil;
       ierr = f();
     } else ierr = f();
-    if (solver) PetscOptionsPop();
+    if (push) PetscOptionsPop();
+    if (solver) depth_--;
     PetscPopErrorHandler();
     if (pending_) {
       std::exception_ptr e = pending_;
@@ -391,6 +394,7 @@ private:
   SPH                sph_     = nullptr;
   PetscOptions       options_ = nullptr;
   py::object         monitor_ = py::none();
+  int                depth_   = 0; /* calls of this solver in progress (a monitor's inside solve) */
   std::exception_ptr pending_;
 };
 

@@ -17,3 +17,10 @@ make -C "$work/make" GSPH_DIR="$work/prefix" app > "$work/make.log" 2>&1 || { ca
 grep -q "embedded GSPH: .* 20 steps" "$work/make-run.log"
 grep -q "embedded gsph::geom: height map" "$work/make-run.log"
 echo "installed tree: CMake and makefile.inc applications built and ran"
+# the Python module, installed next to the library
+if module=$(find "$work/prefix" -name '_gsph*.so' | head -1) && [ -n "$module" ]; then
+  pydir=$(dirname "$(dirname "$module")")
+  PYTHONPATH="$pydir" /usr/bin/python3 "$src/app.py" "$work/prefix" | tee "$work/python-run.log"
+  grep -q "embedded GSPH from Python .* 20 steps" "$work/python-run.log"
+  echo "installed tree: the Python module ran"
+fi
