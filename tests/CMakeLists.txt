@@ -29,3 +29,8 @@ if(GSPH_PYTHON)
       "OMP_NUM_THREADS=1;GSPH_BUILD=${PROJECT_BINARY_DIR};GSPH_DRIVER=$<TARGET_FILE:gsph_driver>;GSPH_MPIEXEC=${MPIEXEC_EXECUTABLE}")
   endforeach()
 endif()
+
+# Compile-time units: a dimensionally wrong expression does not compile (tests/units, CMake try_compile).
+add_test(NAME units_try_compile COMMAND ${CMAKE_COMMAND} -S ${PROJECT_SOURCE_DIR}/tests/units -B ${PROJECT_BINARY_DIR}/tests/units_try_compile
+         -DGSPH_INCLUDE_DIR=${PROJECT_SOURCE_DIR}/include -DCMAKE_CXX_COMPILER=${CMAKE_CXX_COMPILER} -DCMAKE_C_COMPILER=${CMAKE_C_COMPILER})
+set_tests_properties(units_try_compile PROPERTIES TIMEOUT 600)
