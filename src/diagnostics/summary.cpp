@@ -2,7 +2,8 @@
    The machine-readable summary of a run (-sph_summary FILE, SPHWriteSummary): JSON with the final
    time, steps, particle counts, conserved quantities, energies, the case's diagnostics (surge front,
    deposit, failure line, probe), the history at the output times and the performance. Written by
-   rank 0 under a temporary name and renamed when complete.
+   rank 0 under a temporary name and renamed when complete. Its layout is doc/summary.schema.json:
+   a change here raises summary_version and the schema's version.
 */
 #include "../sph/sphimpl.h"
 #include "../io/io.h"
@@ -50,7 +51,7 @@ PetscErrorCode SPHWriteSummary(SPH sph, const char file[])
     PetscCall(PetscSNPrintf(tmp, sizeof(tmp), "%s.tmp", file));
     fp = fopen(tmp, "w");
     PetscCheck(fp, PETSC_COMM_SELF, PETSC_ERR_FILE_OPEN, "-sph_summary: cannot write %s", tmp);
-    fprintf(fp, "{\n  \"gsph_version\": \"%d.%d.%d\",\n  \"dim\": %d,\n  \"ranks\": %d,\n  \"threads\": %d,\n", GSPH_VERSION_MAJOR, GSPH_VERSION_MINOR, GSPH_VERSION_PATCH, (int)sph->dim, size, omp_get_max_threads());
+    fprintf(fp, "{\n  \"gsph_version\": \"%d.%d.%d\",\n  \"summary_version\": 1,\n  \"dim\": %d,\n  \"ranks\": %d,\n  \"threads\": %d,\n", GSPH_VERSION_MAJOR, GSPH_VERSION_MINOR, GSPH_VERSION_PATCH, (int)sph->dim, size, omp_get_max_threads());
     fprintf(fp, "  \"final_time\": %.17g,\n  \"steps\": %d,\n  \"particles\": %d,\n  \"moving_particles\": %d,\n", (double)sph->time, (int)sph->step, (int)dg.nglobal, (int)dg.nmoving);
     fprintf(fp, "  \"mass_initial\": %.17g,\n  \"mass\": %.17g,\n  \"mass_relative_change\": %.6e,\n", (double)sph->mass0, (double)dg.mass, sph->mass0 > 0 ? (double)((dg.mass - sph->mass0) / sph->mass0) : 0.0);
     fprintf(fp, "  \"kinetic_energy\": %.17g,\n  \"potential_energy\": %.17g,\n  \"max_speed\": %.17g,\n", (double)dg.kinetic, (double)dg.potential, (double)dg.max_speed);
