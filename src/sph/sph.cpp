@@ -240,7 +240,7 @@ PetscErrorCode SPHSetFromOptions(SPH sph)
   PetscCheck(sph->art_eps >= 0 && sph->art_eps <= 1, comm, PETSC_ERR_ARG_OUTOFRANGE, "-sph_artificial_stress %g is outside [0, 1]", (double)sph->art_eps);
   PetscCall(PetscOptionsReal("-sph_artificial_stress_n", "Solids: exponent n of f = W(r)/W(dp) in the artificial stress [-]", "None", sph->art_n, &sph->art_n, NULL));
   PetscCheck(sph->art_n > 0, comm, PETSC_ERR_ARG_OUTOFRANGE, "-sph_artificial_stress_n %g must be > 0", (double)sph->art_n);
-  PetscCall(PetscOptionsReal("-sph_hourglass", "Solids: hourglass stiffness xi, each solid pair resists the part of its relative displacement that the displacement gradient does not predict with xi (G_i + G_j) (0: off; 0.005-0.01 for elastic beams) [-]", "None", sph->hourglass, &sph->hourglass, NULL));
+  PetscCall(PetscOptionsReal("-sph_hourglass", "Solids: hourglass stiffness xi, each solid pair resists the part of its relative displacement that the displacement gradient does not predict with xi (G_i + G_j) (0: off; elastic beams: 0.01 in plane strain, 0.005 in 3D, the values that converge in doc/validation.md section 6) [-]", "None", sph->hourglass, &sph->hourglass, NULL));
   PetscCheck(sph->hourglass >= 0 && sph->hourglass <= 10, comm, PETSC_ERR_ARG_OUTOFRANGE, "-sph_hourglass %g is outside [0, 10]", (double)sph->hourglass);
   PetscCall(PetscOptionsBool("-sph_gradient_correction", "Solids: velocity gradient with the corrected kernel gradient G^-1 grad W (exact for linear fields, also at free surfaces)", "None", sph->gradient_correction, &sph->gradient_correction, NULL));
   PetscCall(PetscOptionsReal("-sph_cfl", "Courant number: dt <= cfl h/(c + |v|) [-], in (0, 1]", "None", sph->cfl, &sph->cfl, NULL));
