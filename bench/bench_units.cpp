@@ -58,15 +58,15 @@ int main(int argc, char **argv)
     rows[0].sp = sp, rows[0].st = st;
     sp = st = 0;
     const long n2 = n / 10;
-    rows[1].plain = std::min(rows[1].plain, Seconds([&] { for (long i = 0; i < n2; i++) sp += solid::HookeStressRate(S[i % m], L[i % m], ep)(0, 1); }));
-    rows[1].typed = std::min(rows[1].typed, Seconds([&] { for (long i = 0; i < n2; i++) st += SI(HookeStressRate(Stress::FromPlain(S[i % m]), VelocityGradient::FromPlain(L[i % m]), el)(0, 1)); }));
+    rows[1].plain = std::min(rows[1].plain, Seconds([&] { for (long i = 0; i < n2; i++) sp += solid::HookeStressRate(S[i % m], L[i % m], ep).sum(); }));
+    rows[1].typed = std::min(rows[1].typed, Seconds([&] { for (long i = 0; i < n2; i++) st += HookeStressRate(Stress::FromPlain(S[i % m]), VelocityGradient::FromPlain(L[i % m]), el).Plain().sum(); }));
     rows[1].sp = sp, rows[1].st = st;
     sp = st = 0;
     rows[2].plain = std::min(rows[2].plain, Seconds([&] {
       for (long i = 0; i < n2; i++) {
         double ld;
         const solid::Mat3 rt = solid::DruckerPragerStressRate(S[i % m], L[i % m], ep, dpp, ld);
-        sp += solid::ReturnToYieldSurface(S[i % m] + 1e-3 * rt, dpp)(0, 0) + ld;
+        sp += solid::ReturnToYieldSurface(S[i % m] + 1e-3 * rt, dpp).sum() + ld;
       }
     }));
     rows[2].typed = std::min(rows[2].typed, Seconds([&] {
@@ -74,7 +74,7 @@ int main(int argc, char **argv)
         Frequency        ld;
         const Stress     s  = Stress::FromPlain(S[i % m]);
         const StressRate rt = DruckerPragerStressRate(s, VelocityGradient::FromPlain(L[i % m]), el, dp, ld);
-        st += SI(ReturnToYieldSurface(s + (1e-3 * second) * rt, dp)(0, 0)) + SI(ld);
+        st += ReturnToYieldSurface(s + (1e-3 * second) * rt, dp).Plain().sum() + SI(ld);
       }
     }));
     rows[2].sp = sp, rows[2].st = st;

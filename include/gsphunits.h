@@ -79,8 +79,11 @@ struct Tensor {
   solid::Mat3 plain;
 
   Tensor() : plain(solid::Mat3::Zero()) {}
-  explicit Tensor(const solid::Mat3 &m) : plain(m) {}
-  static Tensor FromPlain(const solid::Mat3 &m) { return Tensor(m); }
+  /* from a Mat3 or any Eigen expression of one, evaluated straight into the tensor */
+  template <class E>
+  explicit Tensor(const Eigen::MatrixBase<E> &m) : plain(m) {}
+  template <class E>
+  static Tensor FromPlain(const Eigen::MatrixBase<E> &m) { return Tensor(m); }
   static Tensor Isotropic(const quantity<Unit> &v) { return Tensor(v.value() * solid::Mat3::Identity()); }
   const solid::Mat3 &Plain() const { return plain; }
   quantity<Unit> operator()(int a, int b) const { return quantity<Unit>::from_value(plain(a, b)); }
