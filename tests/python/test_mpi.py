@@ -20,3 +20,24 @@ def test_two_ranks_equal_driver(tmp_path):
     assert all(0 < x["n_local"] < x["n_global"] for x in r)  # each rank its own particles
     assert all(x["steps"] == sa["steps"] + 1 for x in r)  # the monitor on every rank, from step 0
     assert all(x["error"] == "-sph_end_time -1. must be > 0" for x in r)
+
+
+def test_petsc4py_initialised_first(tmp_path):
+    """A script that initialises PETSc through petsc4py with its own options: GSPH uses that PETSc
+    and those options (here the case's spacing and end time), and its TS is a petsc4py TS."""
+    script = tmp_path / "first.py"
+    script.write_text("""
+import json, sys
+import petsc4py
+petsc4py.init([sys.argv[0], "-sph_dp", "0.0146", "-sph_end_time", "0.01", "-sph_monitor", "0", "-sph_output_interval", "0"])
+from petsc4py import PETSc
+PETSc.Options()["sph_cfl"] = 0.4
+import gsph
+s = gsph.Solver(sys.argv[1])
+s.solve()
+print(json.dumps({"n": s.n_global, "t": s.time, "cfl": s.option("sph_cfl"), "ts": type(s.ts).__name__,
+                  "same_petsc": PETSc.Options().getReal("sph_end_time") == s.end_time}))
+""")
+    p = run([PYTHON, str(script), example("dambreak2d.yaml")])
+    out = json.loads(p.stdout.strip().splitlines()[-1])
+    assert out == {"n": 584, "t": 0.01, "cfl": "0.4", "ts": "TS", "same_petsc": True}

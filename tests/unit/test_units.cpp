@@ -104,7 +104,7 @@ TEST(Units, KernelsEqualThePlainFunctionsBitForBit)
       if (cubic) {
         EXPECT_EQ(SI(KernelW<2>(c2, r, h)), SPHKernelW(&k2, SI(r), SI(h)));
         EXPECT_EQ(SI(KernelW<3>(c3, r, h)), SPHKernelW(&k3, SI(r), SI(h)));
-        if (i) EXPECT_EQ(SI(KernelFOverR<2>(c2, r, h)), SPHKernelF(&k2, SI(r), SI(h)));
+        EXPECT_EQ(SI(KernelFOverR<2>(c2, r, h)), SPHKernelF(&k2, SI(r), SI(h)));
       } else {
         EXPECT_EQ(SI(KernelW<2>(w2, r, h)), SPHKernelW(&k2, SI(r), SI(h)));
         EXPECT_EQ(SI(KernelW<3>(w3, r, h)), SPHKernelW(&k3, SI(r), SI(h)));
