@@ -16,7 +16,7 @@ if(NOT pybind11_FOUND OR NOT GSPH_PY_RESULT EQUAL 0)
 endif()
 string(REPLACE "\n" ";" GSPH_PY_INCLUDES "${GSPH_PY_INCLUDES}")
 
-pybind11_add_module(gsph_python MODULE src/_gsph.cpp)
+pybind11_add_module(gsph_python MODULE NO_EXTRAS src/_gsph.cpp) # NO_EXTRAS: no LTO (a minute of CI for a thin layer)
 set_target_properties(gsph_python PROPERTIES OUTPUT_NAME _gsph LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/python/gsph)
 target_include_directories(gsph_python PRIVATE ${GSPH_PY_INCLUDES})
 target_link_libraries(gsph_python PRIVATE gsph)

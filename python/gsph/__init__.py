@@ -45,6 +45,7 @@ def initialize(args=None, comm=None):
     without petsc4py, by GSPH itself. Called by the first Solver."""
     global _own_petsc
     if _gsph.petsc_initialized():
+        _register_exit()
         return
     argv = list(sys.argv if args is None else args)
     try:
@@ -57,8 +58,20 @@ def initialize(args=None, comm=None):
         if "petsc4py.PETSc" not in sys.modules:
             petsc4py.init(argv, comm=comm)
         from petsc4py import PETSc  # noqa: F401  (initialises PETSc)
-    import atexit
-    atexit.register(_finalize)  # runs before petsc4py's own finalisation (registered earlier)
+    _register_exit()
+
+
+_exit_registered = False
+
+
+def _register_exit():
+    """Destroy the live solvers at exit, before PETSc is finalised (atexit runs in reverse order of
+    registration, and petsc4py registered its finalisation when it was imported, before this)."""
+    global _exit_registered
+    if not _exit_registered:
+        import atexit
+        atexit.register(_finalize)
+        _exit_registered = True
 
 
 def _finalize():
