@@ -307,7 +307,8 @@ class Solver:
 
     def history(self):
         """The record at every output time (SPHGetHistory): time, kinetic_energy, potential_energy,
-        front, failure_angle_deg (NaN without soil or before the line forms), arrays."""
+        front, failure_angle_deg (NaN without soil or before the line forms), solid_min_pair_distance,
+        solid_isolated (SPHComputeSolidStructure; NaN without a solid), arrays."""
         return self._c.history()
 
     def deposit(self, dx, hmin=None):

@@ -238,9 +238,9 @@ public:
     PetscInt         n = 0, rec = 0;
     const PetscReal *h = nullptr;
     Call([&] { return SPHGetHistory(sph_, &n, &rec, &h); });
-    static const char *names[] = {"time", "kinetic_energy", "potential_energy", "front", "failure_angle_deg"};
+    static const char *names[] = {"time", "kinetic_energy", "potential_energy", "front", "failure_angle_deg", "solid_min_pair_distance", "solid_isolated"};
     py::dict r;
-    for (PetscInt c = 0; c < rec && c < 5; c++) {
+    for (PetscInt c = 0; c < rec && c < (PetscInt)(sizeof(names) / sizeof(names[0])); c++) {
       py::array_t<double> col(n);
       for (PetscInt k = 0; k < n; k++) col.mutable_at(k) = h[k * rec + c];
       r[names[c]] = col;
