@@ -96,8 +96,8 @@ install(FILES ${PROJECT_BINARY_DIR}/GSPHConfig.cmake ${PROJECT_BINARY_DIR}/GSPHC
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/GSPH)
 install(FILES makefile.inc DESTINATION ${CMAKE_INSTALL_DATADIR}/gsph)
 
-option(GSPH_PYTHON "Build the Python module gsph (python/)" ON)
-if(GSPH_PYTHON)
+option(GSPH_BUILD_PYTHON "Build the Python module gsph (python/)" ON)
+if(GSPH_BUILD_PYTHON)
   add_subdirectory(python)
 endif()
 

@@ -12,7 +12,7 @@ execute_process(COMMAND ${Python_EXECUTABLE} -c "import petsc4py, mpi4py, numpy;
                 OUTPUT_VARIABLE GSPH_PY_INCLUDES RESULT_VARIABLE GSPH_PY_RESULT ERROR_QUIET OUTPUT_STRIP_TRAILING_WHITESPACE)
 if(NOT pybind11_FOUND OR NOT GSPH_PY_RESULT EQUAL 0)
   message(FATAL_ERROR "The Python module needs pybind11-dev, python3-petsc4py, python3-mpi4py and python3-numpy for "
-                      "${Python_EXECUTABLE} (bash tools/gsph-build installs them), or configure with -DGSPH_PYTHON=OFF")
+                      "${Python_EXECUTABLE} (bash tools/gsph-build installs them), or configure with -DGSPH_BUILD_PYTHON=OFF")
 endif()
 string(REPLACE "\n" ";" GSPH_PY_INCLUDES "${GSPH_PY_INCLUDES}")
 

@@ -21,7 +21,7 @@ add_test(NAME install_application COMMAND bash ${PROJECT_SOURCE_DIR}/tests/insta
 set_tests_properties(install_application PROPERTIES TIMEOUT 900)
 
 # The Python module and the Python tools (tests/python, pytest from Debian): each file one test.
-if(GSPH_PYTHON)
+if(GSPH_BUILD_PYTHON)
   foreach(t solver mpi schema plots)
     add_test(NAME python_${t} COMMAND ${GSPH_PYTHON} -m pytest -q -p no:cacheprovider --basetemp=${PROJECT_BINARY_DIR}/tests/pytest_${t}
              ${PROJECT_SOURCE_DIR}/tests/python/test_${t}.py)
