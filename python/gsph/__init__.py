@@ -148,7 +148,8 @@ class Solver:
         return self
 
     def step(self):
-        """Advance one time step (SPHStep)."""
+        """Advance one time step (SPHStep): no output, checkpoint or monitor of its own (write_output()
+        writes one)."""
         self._check_views("step()")
         self._c.step(self._dispatch if self._monitors else None)
         return self
@@ -172,7 +173,9 @@ class Solver:
         return self
 
     def add_monitor(self, monitor):
-        """Call monitor(solver, step, time) after every step of every later solve() and step()."""
+        """Call monitor(solver, step, time) in every later solve(), as solve(monitor=...) does. (The C
+        SPHStep calls no monitor today, so step() does not either; issue 14 changes SPHStep, and
+        step() passes the monitors on already.)"""
         self._monitors.append(monitor)
 
     def destroy(self):
