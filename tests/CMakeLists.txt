@@ -35,3 +35,20 @@ if(NOT GSPH_SANITIZE)
            ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}/tests/install ${PROJECT_BINARY_DIR}/tests/install_work)
   set_tests_properties(install_application PROPERTIES TIMEOUT 900)
 endif()
+
+# The Python module and the Python tools (tests/python, pytest from Debian): each file one test.
+if(GSPH_BUILD_PYTHON AND NOT GSPH_SANITIZE)
+  foreach(t solver mpi schema plots)
+    add_test(NAME python_${t} COMMAND ${GSPH_PYTHON} -m pytest -q -p no:cacheprovider --basetemp=${PROJECT_BINARY_DIR}/tests/pytest_${t}
+             ${PROJECT_SOURCE_DIR}/tests/python/test_${t}.py)
+    set_tests_properties(python_${t} PROPERTIES TIMEOUT 900 ENVIRONMENT
+      "OMP_NUM_THREADS=1;GSPH_BUILD=${PROJECT_BINARY_DIR};GSPH_DRIVER=$<TARGET_FILE:gsph_driver>;GSPH_MPIEXEC=${MPIEXEC_EXECUTABLE}")
+  endforeach()
+endif()
+
+# Compile-time units: a dimensionally wrong expression does not compile (tests/units, CMake try_compile).
+if(NOT GSPH_SANITIZE)
+  add_test(NAME units_try_compile COMMAND ${CMAKE_COMMAND} -S ${PROJECT_SOURCE_DIR}/tests/units -B ${PROJECT_BINARY_DIR}/tests/units_try_compile
+           -DGSPH_INCLUDE_DIR=${PROJECT_SOURCE_DIR}/include -DCMAKE_CXX_COMPILER=${CMAKE_CXX_COMPILER} -DCMAKE_C_COMPILER=${CMAKE_C_COMPILER})
+  set_tests_properties(units_try_compile PROPERTIES TIMEOUT 600)
+endif()

@@ -29,3 +29,10 @@ grep -q "unknown option -sph_end_tme 1 (did you mean -sph_end_time?)" "$work/str
 "$work/prefix/bin/gsph" -sph_max_steps 1 -sph_output_interval 0 -sph_dp 0.01 -sph_monitor 0 > "$work/default.log"
 grep -q "running the default case $work/prefix/share/gsph/examples/aluminium_bars2d.yaml" "$work/default.log" || { cat "$work/default.log"; exit 1; }
 echo "installed tree: CMake (C++ only, GSPH_ROOT) and makefile.inc (GSPH_DIR) applications built and ran; the installed gsph ran its installed default case"
+# the Python module, installed next to the library
+if module=$(find "$work/prefix" -name '_gsph*.so' | head -1) && [ -n "$module" ]; then
+  pydir=$(dirname "$(dirname "$module")")
+  PYTHONPATH="$pydir" /usr/bin/python3 "$src/app.py" "$work/prefix" | tee "$work/python-run.log"
+  grep -q "embedded GSPH from Python .* 20 steps" "$work/python-run.log"
+  echo "installed tree: the Python module ran"
+fi
