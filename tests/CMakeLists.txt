@@ -19,3 +19,9 @@ endforeach()
 add_test(NAME install_application COMMAND bash ${PROJECT_SOURCE_DIR}/tests/install/run_install_test.sh
          ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}/tests/install ${PROJECT_BINARY_DIR}/tests/install_work)
 set_tests_properties(install_application PROPERTIES TIMEOUT 900)
+
+# tools/gsph-bishop (Bishop's simplified method of slices, circle search) against closed forms and
+# published values (tests/tools/test_bishop.py); numpy only, no gsph run.
+add_test(NAME tools_bishop COMMAND ${GSPH_PYTHON} ${PROJECT_SOURCE_DIR}/tests/tools/test_bishop.py
+         --bishop ${PROJECT_SOURCE_DIR}/tools/gsph-bishop --examples ${PROJECT_SOURCE_DIR}/examples)
+set_tests_properties(tools_bishop PROPERTIES TIMEOUT 300)
