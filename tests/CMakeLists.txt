@@ -52,3 +52,9 @@ if(NOT GSPH_SANITIZE)
            -DGSPH_INCLUDE_DIR=${PROJECT_SOURCE_DIR}/include -DCMAKE_CXX_COMPILER=${CMAKE_CXX_COMPILER} -DCMAKE_C_COMPILER=${CMAKE_C_COMPILER})
   set_tests_properties(units_try_compile PROPERTIES TIMEOUT 600)
 endif()
+
+# tools/gsph-bishop (Bishop's simplified method of slices, circle search) against closed forms and
+# published values (tests/tools/test_bishop.py); numpy only, no gsph run.
+add_test(NAME tools_bishop COMMAND ${GSPH_PYTHON} ${PROJECT_SOURCE_DIR}/tests/tools/test_bishop.py
+         --bishop ${PROJECT_SOURCE_DIR}/tools/gsph-bishop --examples ${PROJECT_SOURCE_DIR}/examples)
+set_tests_properties(tools_bishop PROPERTIES TIMEOUT 300)
