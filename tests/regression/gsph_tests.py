@@ -684,6 +684,47 @@ def test_elastic_beam3d():
         fail("mass not conserved")
 
 
+def test_oscillating_plate3d():
+    """REFERENCES.md 5 in 3D, examples/oscillating_plate3d.yaml: the oscillating plate extruded in
+    depth (8 spacings, periodic in y, so in plane strain) at dx = H/4, bending along z between wall
+    jaws. With the artificial stress (epsilon 0.3, n 4) and the hourglass stiffness (xi 0.02) the
+    tip's period is within 5% of thin-plate theory's 0.2541 s and its first amplitude within 10% of
+    V_f c0/omega = 23.1 mm (measured 0.2629 s, +3.5%, and 22.35 mm, -3.2%, by t = 0.4 s), and no
+    particle loses all its solid neighbours. Without the hourglass stiffness, to t = 0.3 s: plain SPH
+    (no artificial stress) shows the tensile instability, the closest solid pair falls below 0.65 of
+    the spacing (0.48 at t = 0.28 s, the top fibre at the root while it is in tension), while with the
+    artificial stress it stays above 0.75 (0.82); with both, 0.95."""
+    T, A_ = 0.2541, 0.0231
+
+    def plate3d(tag, extra, t_end):
+        d = fresh(tag)
+        s = os.path.join(d, "summary.json")
+        run(case("oscillating_plate3d.yaml") + ["-sph_end_time", str(t_end), "-sph_output_interval", "0.01", "-sph_output_format", "hdf5",
+                                                "-sph_output_dir", d, "-sph_summary", s, "-sph_monitor", "0"] + extra)
+        return summary(s)
+
+    S = plate3d("plate3d", [], 0.4)
+    o, st = S["probe"]["oscillation"][2], S["solid_structure"]
+    eT, eA = o["period"] / T - 1, o["amplitude"] / A_ - 1
+    print("3D plate at H/4, artificial stress and hourglass: period %.4f s (%+.1f%%), first amplitude %.2f mm (%+.1f%%), %d extrema; closest pair %.3f dp, isolated %d"
+          % (o["period"], 100 * eT, 1e3 * o["amplitude"], 100 * eA, o["maxima"] + o["minima"], st["min_pair_distance_over_run"], st["max_isolated_over_run"]))
+    if o["maxima"] + o["minima"] < 3:
+        fail("the tip did not oscillate (fewer than 3 extrema)")
+    if abs(eT) > 0.05 or abs(eA) > 0.10:
+        fail("period or first amplitude off the thin-plate theory beyond the bar (5%, 10%)")
+    if st["max_isolated_over_run"] != 0 or not st["min_pair_distance_over_run"] > 0.8:
+        fail("the plate with the artificial stress and the hourglass stiffness clumped or broke")
+    plain = ["-sph_hourglass", "0"]
+    without = plate3d("plate3d_plain_noart", plain + ["-sph_artificial_stress", "0"], 0.3)["solid_structure"]
+    with_as = plate3d("plate3d_plain_art", plain, 0.3)["solid_structure"]
+    print("plain SPH (no hourglass stiffness) to 0.3 s: closest pair %.3f dp (isolated %d) without the artificial stress, %.3f dp (isolated %d) with it"
+          % (without["min_pair_distance_over_run"], without["max_isolated_over_run"], with_as["min_pair_distance_over_run"], with_as["max_isolated_over_run"]))
+    if not without["min_pair_distance_over_run"] < 0.65:
+        fail("without the artificial stress the plain 3D plate does not clump (the tensile instability should show)")
+    if not with_as["min_pair_distance_over_run"] > 0.75 or with_as["max_isolated_over_run"] != 0:
+        fail("the artificial stress does not keep the plain 3D plate from clumping")
+
+
 def test_elastic_beam2d():
     """doc/validation.md 6, plane strain: the cantilever of examples/elastic_beam2d.yaml (hourglass
     stiffness xi = 0.01) at 6 and 12 particles across the section. Against Euler-Bernoulli with the
