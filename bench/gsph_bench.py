@@ -2,7 +2,7 @@
 """GSPH benchmarks: throughput, pair interactions, memory and parallel efficiency. Prints figures,
 never fails on time.
 
-  bench/gsph_bench.py [--gsph build/gsph] [--quick] [--max-ranks 2] [--max-threads 2]
+  bench/gsph_bench.py [--gsph build/gsph] [--quick] [--max-ranks 2] [--max-threads 2] [--sphinxsys-case] [--fos]
 
 Cases (examples/ with overrides): the 2D dam break at ~1e5 particles and the 3D dam break at
 ~2e5, the 2D aluminium-bar collapse at ~1e5 and the 3D soil collapse at ~2e5, a fixed number of
@@ -21,6 +21,7 @@ import os
 import subprocess
 import sys
 import tempfile
+import time
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
@@ -59,6 +60,7 @@ def main():
     ap.add_argument("--max-ranks", type=int, default=2)
     ap.add_argument("--max-threads", type=int, default=2)
     ap.add_argument("--sphinxsys-case", action="store_true", help="also time the bar collapse run quoted for SPHinXsys (minutes)")
+    ap.add_argument("--fos", action="store_true", help="also time a factor of safety: the 2D ACADS slope at H/20, bisection to 1%%, 1 and 2 threads (minutes)")
     a = ap.parse_args()
     work = tempfile.mkdtemp(prefix="gsph_bench_")
     q = a.quick
@@ -90,6 +92,22 @@ def main():
         s = run(a.gsph, "bar_collapse_sphinxsys2d.yaml", ["-sph_end_time", "0.8"], 1, a.max_threads, work)
         line("bar collapse (E 5.84 MPa, phi 21.9), %d threads" % a.max_threads, s)
         print("  wall time %.1f s for t = 0.8 s" % s["performance"]["wall_time"])
+    if a.fos:
+        # time to a factor of safety (issue 11): examples/acads_slope2d.yaml, 2680 particles, trials of 8 s
+        # under kinetic damping, bracket 0.8..1.3 bisected to 1% (8 trials), no output, no final run
+        for t in sorted({1, a.max_threads}):
+            summ = os.path.join(work, "fos.json")
+            cmd = [a.gsph, "-options_file_yaml", os.path.join(ROOT, "examples", "acads_slope2d.yaml"), "-sph_fos", "-sph_fos_bracket", "0.8,1.3",
+                   "-sph_fos_tolerance", "0.01", "-sph_fos_final_run", "false", "-sph_output_interval", "0", "-sph_monitor", "0",
+                   "-sph_summary", summ, "-sph_output_dir", work]
+            t0 = time.time()
+            p = subprocess.run(cmd, env=dict(os.environ, OMP_NUM_THREADS=str(t), OMP_PROC_BIND="false"), capture_output=True, text=True)
+            wall = time.time() - t0
+            if p.returncode:
+                sys.exit("benchmark run failed: %s\n%s" % (" ".join(cmd), p.stderr[-2000:]))
+            with open(summ) as fp:
+                f = json.load(fp)["factor_of_safety"]
+            print("factor of safety, 2D ACADS slope (H/20), %d thread%s: F = %.3f in %.1f s (%d trials, %.1f s each)" % (t, "s" if t > 1 else "", f["F"], wall, len(f["trials"]), wall / len(f["trials"])))
     print("2D dam break, 1 core, size sweep: pair interactions/s should stay flat (particle-steps/s also")
     print("moves with the share of wall particles, which have fewer pairs)")
     sweep = [("0.0014", "100"), ("0.00068", "60")] + ([] if q else [("0.00021", "30")])

@@ -5,7 +5,7 @@
 # below the block's 0.1 m: the face fails, but cohesion holds a scarp far steeper than the
 # cohesionless block (-soil_cohesion 0), and the soil behind the crest opens in tension (Drucker-
 # Prager's tension cracking returns those stresses to the apex; the crack shows as a gap in the
-# particles). doc/validation.md 10 compares c = 0, 150 and 300 Pa.
+# particles). doc/validation.md 10 compares c = 0 and 300 Pa at dp = 4 mm.
 sph:
   dim: 2
   domain_lower: -0.04,-0.04

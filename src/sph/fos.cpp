@@ -97,6 +97,9 @@ PetscErrorCode SPHFactorOfSafetySetFromOptions_Private(SPH sph, PetscOptionItems
   PetscCheck(!set || (sph->fos_creep > 0 && PetscIsNormalReal(sph->fos_creep)), comm, PETSC_ERR_ARG_OUTOFRANGE, "-sph_fos_creep %g must be > 0", (double)sph->fos_creep);
   sph->fos_creep_set = set;
   PetscCall(PetscOptionsBool("-sph_fos_final_run", "After the bisection, run the case at the upper end of the bracket with its output and summary", "SPHSolveFactorOfSafety", sph->fos_final, &sph->fos_final, NULL));
+  PetscCall(PetscOptionsReal("-sph_strength_reduction", "One run with every soil's strength divided by F (c/F, tan phi/F, tan psi/F): does the slope stand at F? (1: none; -sph_fos finds F)", "SPHSetStrengthReduction", sph->strength_option, &sph->strength_option, &set));
+  PetscCheck(!set || (sph->strength_option > 0 && PetscIsNormalReal(sph->strength_option)), comm, PETSC_ERR_ARG_OUTOFRANGE, "-sph_strength_reduction %g must be > 0", (double)sph->strength_option);
+  PetscCheck(!set || !sph->fos, comm, PETSC_ERR_ARG_INCOMP, "-sph_strength_reduction %g and -sph_fos exclude each other (the analysis chooses the factors of its trials)", (double)sph->strength_option);
   PetscCall(PetscOptionsEList("-sph_fos_criterion", "Failure criterion of a trial: displacement (of the control point, non-converging)", "SPHSolveFactorOfSafety", SPHFosCriteria, 1, SPHFosCriteria[crit], &crit, NULL));
   PetscFunctionReturn(0);
 }
@@ -108,6 +111,7 @@ PetscErrorCode SPHFactorOfSafetyCheck_Private(SPH sph)
   PetscBool inside = PETSC_FALSE, hassoil = PETSC_FALSE;
 
   PetscFunctionBegin;
+  if (sph->strength_option != 1 && sph->strength_factor == 1) PetscCall(SPHMaterialReduceStrength_Private(sph, sph->strength_option));
   if (!sph->fos) PetscFunctionReturn(0);
   PetscCheck(sph->fos_point_set, comm, PETSC_ERR_ARG_WRONG, "-sph_fos needs -sph_fos_control_point (a point inside a soil body whose displacement decides failure)");
   for (PetscInt b = 0; b < sph->nbodies; b++) {

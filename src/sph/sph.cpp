@@ -98,6 +98,7 @@ PetscErrorCode SPHCreate(MPI_Comm comm, SPH *out)
   sph->checkpoint_interval = 0;
   sph->nlocal_ts           = -1;
   sph->strength_factor     = 1.0;
+  sph->strength_option     = 1.0;
   sph->fos_bracket[0]      = 0.5;
   sph->fos_bracket[1]      = 3.0;
   sph->fos_tolerance       = 0.01;

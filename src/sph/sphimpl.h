@@ -135,6 +135,7 @@ struct _p_SPH {
   PetscReal ke_prev;          /* the kinetic energy after the previous step (kinetic damping) */
   PetscInt  nresets;          /* kinetic damping: the velocity resets so far */
   PetscReal strength_factor;  /* the strength reduction applied to the soils (c/F, tan phi/F), 1: none */
+  PetscReal strength_option;  /* -sph_strength_reduction: one run with the strengths divided by it (1: none) */
   /* factor of safety by strength reduction (src/sph/fos.cpp) */
   PetscBool fos, fos_point_set, fos_displacement_set, fos_creep_set, fos_final;
   PetscReal fos_bracket[2], fos_tolerance, fos_point[3], fos_displacement, fos_creep;

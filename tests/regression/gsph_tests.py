@@ -621,6 +621,125 @@ def test_infinite_slope():
             fail("%s: the factor of safety of the infinite slope is off the limit equilibrium by more than 5%%" % name)
 
 
+def test_slope_fos():
+    """The factor of safety of a c-phi slope by strength reduction against limit equilibrium on the
+    same slope: examples/acads_slope2d.yaml, the ACADS EX1(a) slope (Giam & Donald 1989: 10 m high
+    at 2:1 on a rough base, c' = 3 kPa, phi' = 19.6 deg, gamma = 20 kN/m^3; referee F = 1.00),
+    Drucker-Prager with associated flow at H/20, a trial failed once the face moved 0.2 m (2% of H)
+    or still creeps. tools/gsph-bishop on the case file (Bishop's simplified method, circle search:
+    0.985) and the bisection to 1% (1.007 measured, +2.2%) agree within 5%. The run at the failing
+    end of the bracket slides along Bishop's critical circle: every particle inside the circle has
+    moved more than 0.1 m (measured 100%), at least 85% of those that moved more than 0.1 m lie
+    inside it (96%), and the band of plastic strain > 0.1 lies within one spacing of the circle
+    (median distance; 0.01 m)."""
+    bishop = os.path.join(os.path.dirname(os.path.abspath(A.post)), "gsph-bishop")
+    d = fresh("slope_fos")
+    bj = os.path.join(d, "bishop.json")
+    os.makedirs(d)
+    p = subprocess.run([bishop, "--case", os.path.join(A.examples, "acads_slope2d.yaml"), "--body", "soil", "--json", bj], capture_output=True, text=True)
+    print(p.stdout.strip())
+    if p.returncode:
+        fail("gsph-bishop failed on the case: " + p.stderr.strip())
+    B = json.load(open(bj))
+    FB, (xc, yc), R = B["factor_of_safety"], B["centre"], B["radius"]
+    s = os.path.join(d, "summary.json")
+    p = run(case("acads_slope2d.yaml") + ["-sph_fos", "-sph_fos_bracket", "0.8,1.3", "-sph_fos_tolerance", "0.01", "-sph_output_interval", "8", "-sph_output_format", "hdf5",
+                                          "-sph_output_dir", os.path.join(d, "out"), "-sph_summary", s, "-sph_monitor", "0"], check=False)
+    print(p.stdout.strip())
+    if p.returncode:
+        print(p.stderr.strip()[-600:])
+        fail("the factor-of-safety analysis of the slope failed")
+    f = summary(s)["factor_of_safety"]
+    for t in f["trials"]:
+        print("   F = %.4f %s (face displacement %.4f m, %.2e m over the last fifth)" % (t["F"], "fails" if t["failed"] else "stands", t["displacement"], t["creep"]))
+    print("strength reduction F = %.3f (bracket %.4f..%.4f), Bishop %.3f: %+.1f%%" % (f["F"], f["lower"], f["upper"], FB, 100 * (f["F"] / FB - 1)))
+    if abs(f["F"] / FB - 1) > 0.05:
+        fail("the factor of safety by strength reduction is off Bishop's by more than 5%")
+    # the mechanism of the final run (at the failing end of the bracket)
+    with h5py.File(last_h5(os.path.join(d, "out")), "r") as h:
+        k = np.asarray(h["/particle_fields/kind"]).ravel() == 2
+        u = np.asarray(h["/particle_fields/displacement"])[k]
+        x0 = np.asarray(h["/particles/position"])[k] - u
+        ep = np.asarray(h["/particle_fields/plastic_strain"]).ravel()[k]
+    um = np.hypot(u[:, 0], u[:, 1])
+    inside = np.hypot(x0[:, 0] - xc, x0[:, 1] - yc) < R
+    moved = um > 0.1
+    band = ep > 0.1
+    dist = np.median(np.hypot(x0[band, 0] - xc, x0[band, 1] - yc) - R) if band.any() else float("inf")
+    print("final run: %d particles inside Bishop's circle, %.0f%% of them moved > 0.1 m; %d moved, %.0f%% of them inside; plastic band (%d particles) median distance to the circle %.2f m"
+          % (inside.sum(), 100 * (moved & inside).sum() / inside.sum(), moved.sum(), 100 * (moved & inside).sum() / max(moved.sum(), 1), band.sum(), dist))
+    if (moved & inside).sum() < 0.98 * inside.sum() or (moved & inside).sum() < 0.85 * moved.sum():
+        fail("the sliding mass is not the one above Bishop's critical circle")
+    if not abs(dist) < 0.5:
+        fail("the band of plastic strain is not along Bishop's critical circle")
+
+
+def slope_state(d):
+    with h5py.File(last_h5(d), "r") as h:
+        k = np.asarray(h["/particle_fields/kind"]).ravel() == 2
+        u = np.asarray(h["/particle_fields/displacement"])[k]
+        x0 = np.asarray(h["/particles/position"])[k] - u
+        ep = np.asarray(h["/particle_fields/plastic_strain"]).ravel()[k]
+    return x0, u, ep
+
+
+def test_slope3d():
+    """The seed's 3D slope (examples/acads_slope3d.yaml: the ACADS slope of slope_fos extruded 4 m
+    = 0.4 H across, dp = 1 m = H/10, 3D on 2 ranks) with every strength divided by 1.3
+    (-sph_strength_reduction; the slope fails, F = 1.09 at this resolution). Between free-slip sides
+    it is in plane strain: every layer across the width moves as the 2D run at the same spacing
+    does (the mean difference of the displacement, matched by lattice position, within 5% of the
+    2D run's largest; measured 2.5% in the middle layers, 3.0% next to the walls, after 3 m of
+    sliding) with the same mean plastic strain (within 5%; 1.9%), and the motion across the width
+    is mirror-symmetric. Between rough (no-slip) sides the same slope stands: the face moves less
+    than a tenth of the free-slip run's, and a slope three times as wide (12 m) moves more than the
+    narrow one (end effects: F = 1.327 at W = 0.4 H with rough sides against 1.089 with smooth
+    ones; doc/validation.md 10)."""
+    F = "1.3"
+    d2 = fresh("slope3d_2d")
+    run(case("acads_slope2d.yaml") + ["-sph_dp", "1", "-sph_strength_reduction", F, "-sph_output_interval", "8", "-sph_output_format", "hdf5", "-sph_output_dir", d2, "-sph_monitor", "0"])
+    x2, u2, e2 = slope_state(d2)
+    umax = np.linalg.norm(u2[:, :2], axis=1).max()
+    key = {(round(a, 3), round(b, 3)): i for i, (a, b) in enumerate(x2[:, :2])}
+    face = {}
+    for name, extra in (("free-slip, W = 4 m", []), ("rough, W = 4 m", ["-front_wall_slip", "noslip", "-back_wall_slip", "noslip"]),
+                        ("rough, W = 12 m", ["-front_wall_slip", "noslip", "-back_wall_slip", "noslip", "-soil_extrusion_range", "0,12", "-left_upper", "20,12,30",
+                                             "-right_upper", "73,12,37", "-back_lower", "17,12,20", "-back_upper", "73,15,37", "-base_upper", "73,15,20",
+                                             "-sph_domain_upper", "74,15,38", "-sph_fos_control_point", "40,6,30", "-sph_probe", "40,6,30"])):
+        d3 = fresh("slope3d_" + name.split(",")[0].replace("-", "") + name.split("= ")[1].split()[0])
+        s = os.path.join(d3, "summary.json")
+        run(case("acads_slope3d.yaml") + extra + ["-sph_strength_reduction", F, "-sph_output_interval", "8", "-sph_output_format", "hdf5", "-sph_output_dir", d3,
+                                                  "-sph_summary", s, "-sph_monitor", "0"], ranks=2)
+        S = summary(s)
+        face[name] = math.sqrt(sum(c * c for c in S["probe"]["displacement"]))
+        print("%s: face displacement %.3f m, wall violations %d" % (name, face[name], S["wall_violations"]))
+        if S["wall_violations"]:
+            fail("%s: soil through a wall" % name)
+        if name.startswith("free"):
+            x3, u3, e3 = slope_state(d3)
+            layers = np.unique(np.round(x3[:, 1], 6))
+            for yl in layers:
+                m = np.abs(x3[:, 1] - yl) < 1e-6
+                idx = [key.get((round(a, 3), round(c, 3))) for a, c in zip(x3[m, 0], x3[m, 2])]
+                if any(i is None for i in idx) or len(idx) != len(x2):
+                    fail("the 3D layer at y = %g is not the 2D lattice" % yl)
+                du = np.linalg.norm(np.stack([u3[m, 0], u3[m, 2]], 1) - u2[idx, :2], axis=1).mean()
+                de = abs(e3[m].mean() / e2[idx].mean() - 1)
+                print("  layer y = %.1f m: mean displacement difference from 2D %.3f m (%.1f%% of its largest %.2f m), mean plastic strain %+.1f%%"
+                      % (yl, du, 100 * du / umax, umax, 100 * (e3[m].mean() / e2[idx].mean() - 1)))
+                if du > 0.05 * umax or de > 0.05:
+                    fail("the free-slip 3D slope does not move as the plane-strain one")
+            lo, hi = np.abs(x3[:, 1] - layers[0]) < 1e-6, np.abs(x3[:, 1] - layers[-1]) < 1e-6
+            asym = abs(u3[lo, 1].mean() + u3[hi, 1].mean())
+            print("  mean motion across the width of the side layers: %+.4f and %+.4f m" % (u3[lo, 1].mean(), u3[hi, 1].mean()))
+            if asym > 1e-3 * np.abs(u3[:, 1]).max():
+                fail("the free-slip 3D slope is not mirror-symmetric across its width")
+    if not face["rough, W = 4 m"] < 0.1 * face["free-slip, W = 4 m"]:
+        fail("rough sides do not hold the narrow slope")
+    if not face["rough, W = 12 m"] > face["rough, W = 4 m"]:
+        fail("the wider slope between rough sides is not less stable than the narrow one")
+
+
 def test_soil_collapse_2d3d():
     """REFERENCES.md 4: the plane-strain collapse and the wide 3D block between free-slip side walls
     (examples/soil_collapse3d.yaml, 2 ranks) agree on the mid-plane deposit profile within 5% of the
