@@ -277,7 +277,7 @@ PetscErrorCode SPHMaterialReduceStrength_Private(SPH sph, PetscReal F)
     });
     (void)ok;
   }
-  PetscCheck(reduced > 0, PetscObjectComm((PetscObject)sph), PETSC_ERR_ARG_WRONG, "strength reduction: no solid body has a strength to reduce (a Drucker-Prager or Mohr-Coulomb soil)");
+  PetscCheck(reduced > 0, PetscObjectComm((PetscObject)sph), PETSC_ERR_ARG_WRONG, "strength reduction (-sph_fos, -sph_strength_reduction): no solid body has a strength to reduce (a Drucker-Prager or Mohr-Coulomb soil)");
   sph->strength_factor *= F;
   PetscFunctionReturn(0);
 }

@@ -185,7 +185,7 @@ def test_checkpoint_restart(tmp_path):
         assert np.array_equal(a.field(f)[ia], b.field(f)[ib]), f
     # a checkpoint written on demand reads back: same particles at the same time
     a.write_checkpoint(tmp_path / "now.h5")
-    c = gsph.Solver(example("dambreak2d.yaml"), options=dict(common, sph_restart=str(tmp_path / "now.h5"))).setup()
+    c = gsph.Solver(example("dambreak2d.yaml"), options=dict(common, sph_max_steps=121, sph_restart=str(tmp_path / "now.h5"))).setup()
     assert c.time == a.time and c.n_global == a.n_global
 
 

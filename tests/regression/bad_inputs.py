@@ -281,7 +281,7 @@ def cases(A, d, ck, case):
     ycase("comments.yaml", "# a case file with only comments\n\n   \n", "comments.yaml: the file holds no options")
     ycase("syntax.yaml", "sph:\n  dim: 2\n  bodies: [water\n   end_time: : 1\n", "syntax.yaml: not a valid YAML options file")
     ycase("tabs.yaml", "sph:\n\tdim: 2\n", "tabs.yaml")
-    ycase("end_tme.yaml", dam.replace("  end_time: 0.4", "  end_tme: 0.4"), "-sph_end_tme 0.4 (did you mean -sph_end_time?)")
+    ycase("end_tme.yaml", dam.replace("  end_time: 0.4", "  end_tme: 0.4"), "missing required option -sph_end_time (s); the unknown option -sph_end_tme 0.4 may be meant")
     ycase("av_alpah.yaml", dam.replace("  av_alpha: 0.1", "  av_alpah: 0.1"), "-sph_av_alpah 0.1 (did you mean -sph_av_alpha?)")
     ycase("unlisted_body.yaml", dam + "wter:\n  density: 1000\n", "-wter_density 1000")
     ycase("no_value.yaml", dam.replace("  cfl: 0.5", "  cfl:"), "-sph_cfl needs a value")
