@@ -235,12 +235,41 @@ def check_f():
         raise Fail("bad inputs not reported as one line with exit status 1: " + "; ".join(bad))
 
 
+def check_g():
+    """A circle through a corner of the surface where the surface only touches it is not cut
+    there: the toe circle of a vertical cut with ground in front of the toe, centre (16, 22) and
+    radius through the toe (30, 0), dips below the front ground and crosses it again at
+    x = 16 - sqrt(R^2 - 22^2); the sliding body runs from there to the crest, one body through the
+    toe (was refused as three intersections). Its phi = 0 factor equals the exact moment
+    equilibrium of that body (shoelace, as in check a)."""
+    pts = [(0.0, 0.0), (30.0, 0.0), (30.0, 10.0), (60.0, 10.0)]
+    xc, yc = 16.0, 22.0
+    R = math.hypot(30.0 - xc, yc)
+    r = bishop(["--surface", surface_arg(pts), "--gamma", "20", "--cohesion", "50", "--phi", "0", "--circle", "%r,%r,%r" % (xc, yc, R), "--slices", "400"])
+    x_in = xc - math.sqrt(R * R - yc * yc)
+    print("(g) circle through the toe corner: admissible %s, entry (%.4f, %.4f) (expected x %.4f), F = %.5f" % (r["admissible"], r["entry"][0], r["entry"][1], x_in, r["factor_of_safety"]))
+    if not r["admissible"] or abs(r["entry"][0] - x_in) > 1e-6 * 60:
+        raise Fail("the circle that only touches the toe corner is not taken as one sliding body from x = %.4f" % x_in)
+    # the exact moment equilibrium of the body between the arc and the surface, from x_in to the exit
+    xB = xc + math.sqrt(R * R - (10.0 - yc) ** 2)
+    tA, tB = math.atan2(0.0 - yc, x_in - xc), math.atan2(10.0 - yc, xB - xc)
+    th = np.linspace(tA, tB, 400001)
+    arc = np.c_[xc + R * np.cos(th), yc + R * np.sin(th)]
+    back = [(30.0, 10.0), (30.0, 0.0)]                              # the surface back from the exit, through the toe
+    area, cx = shoelace(np.vstack([arc, np.array(back)]))
+    F_ref = 50.0 * R * R * abs(tB - tA) / (20.0 * area * abs(cx - xc))
+    print("    exact moment equilibrium of that body: F = %.5f (relative %.1e)" % (F_ref, r["factor_of_safety"] / F_ref - 1))
+    if abs(r["factor_of_safety"] / F_ref - 1) > 1e-3:
+        raise Fail("F = %.5f for the body through the toe, its exact moment equilibrium gives %.5f" % (r["factor_of_safety"], F_ref))
+
+
 CHECKS = [("a", "phi = 0 moment equilibrium of a given circle", check_a),
           ("b", "c = 0 infinite-slope limit", check_b),
           ("c", "Taylor's phi = 0 stability numbers", check_c),
           ("d", "ACADS EX1(a)", check_d),
           ("e", "--case examples/slope2d.yaml", check_e),
-          ("f", "bad inputs", check_f)]
+          ("f", "bad inputs", check_f),
+          ("g", "a circle that touches a corner of the surface", check_g)]
 
 
 def main():
