@@ -183,23 +183,26 @@ PetscErrorCode SPHCreateBodies_Private(SPH sph)
           /* geostatic stress: sigma_v = -rho0 g depth along gravity, sigma_h = K0 sigma_v (-<body>_k0) */
           PetscReal s = 0;
           for (PetscInt d = 0; d < dim; d++) s -= ghat[d] * x[d];
-          const PetscReal depth = local ? Overburden(sph, bd, x, up) : top - s;
-          const PetscReal sv = -bd->p.rho0 * gnorm * depth, K0 = bd->k0;
-          PetscReal      *sig = u + SPH_SOFF(dim);
-          for (PetscInt a = 0; a < 3; a++) sig[a] = K0 * sv;
-          if (gnorm > 0 && PetscAbsReal(ghat[dim - 1]) > 0.999) sig[dim - 1] = sv; /* vertical = last axis */
-          else if (!local && ghat[dim - 1] < 0) {
-            /* gravity tilted off the last axis on a plain block (an infinite slope drawn level, periodic
-               along it): the exact equilibrium of a layer whose surface is the block's top, with
-               z = the depth below it, sigma_(d,last) = rho0 g_d z and sigma_hh = K0 sigma_last,last */
+          PetscReal *sig = u + SPH_SOFF(dim);
+          if (!local && ghat[dim - 1] < 0) {
+            /* a plain block under gravity with a downward last component (vertical, or tilted: an
+               infinite slope drawn level, periodic along it): the exact equilibrium of a layer below
+               the block's top, z = the depth along the last axis, sigma_(d,last) = rho0 g_d z and
+               sigma_hh = K0 sigma_last,last (for vertical gravity the shear is 0) */
             const PetscReal z = bd->upper[dim - 1] - x[dim - 1], svv = bd->p.rho0 * sph->gravity[dim - 1] * z;
-            for (PetscInt a = 0; a < 3; a++) sig[a] = K0 * svv;
+            for (PetscInt a = 0; a < 3; a++) sig[a] = bd->k0 * svv;
             sig[dim - 1] = svv;
-            if (dim == 2) sig[3] = bd->p.rho0 * sph->gravity[0] * z;                      /* xy */
+            if (dim == 2) sig[3] = bd->p.rho0 * sph->gravity[0] * z; /* xy */
             else {
               sig[5] = bd->p.rho0 * sph->gravity[0] * z; /* xz */
               sig[4] = bd->p.rho0 * sph->gravity[1] * z; /* yz */
             }
+          } else {
+            /* a shaped or cut body (or gravity without a downward last component): sigma_v = -rho0 |g| times the overburden along gravity */
+            const PetscReal depth = local ? Overburden(sph, bd, x, up) : top - s;
+            const PetscReal sv    = -bd->p.rho0 * gnorm * depth;
+            for (PetscInt a = 0; a < 3; a++) sig[a] = bd->k0 * sv;
+            if (PetscAbsReal(ghat[dim - 1]) > 0.999) sig[dim - 1] = sv; /* vertical = last axis */
           }
         }
         if (bd->kind == SPH_BODY_SOLID) SPHMaterialInitialState_Private(&bd->p, u + SPH_SOFF(dim), u + SPH_HOFF(dim));
