@@ -21,6 +21,7 @@
 #include <petscts.h>
 
 #include "gsphkernel.h"
+#include "gsphrefine.h"
 
 #define GSPH_VERSION_MAJOR 0
 #define GSPH_VERSION_MINOR 1
