@@ -168,6 +168,12 @@ PETSC_EXTERN PetscErrorCode SPHGetParticleFieldArray(SPH, const char[], PetscInt
    copies of owned particle `src` displaced to new positions. Both are collective. */
 PETSC_EXTERN PetscErrorCode SPHRemoveParticles(SPH, PetscInt, const PetscInt[]);
 PETSC_EXTERN PetscErrorCode SPHAddParticleCopies(SPH, PetscInt, const PetscInt[], const PetscReal[]);
+/* SPHRefineParticles(sph, n, idx, &total): split the owned particles idx[0..n-1] now, by the case's
+   refinement pattern (-sph_refine_pattern, -sph_refine_epsilon, -sph_refine_alpha; include/gsphrefine.h),
+   whatever the criteria say; total (may be NULL) the number split over all ranks. Collective; the
+   case must have refinement on (some -<body>_refine); the split stands for the criteria's check of
+   this step. Particle indices are invalid afterwards. */
+PETSC_EXTERN PetscErrorCode SPHRefineParticles(SPH, PetscInt, const PetscInt[], PetscInt64 *);
 
 /* Monitors: fn(sph, step, time, ctx) is called after every step, by SPHStep itself (so also when
    an application steps with SPHStep rather than SPHSolve), and once with step 0 before the first

@@ -294,6 +294,12 @@ class Solver:
         self._check_views("remove_particles()")
         self._c.remove_particles([int(i) for i in local_indices])
 
+    def refine_particles(self, local_indices):
+        """Split owned particles now by the case's refinement pattern (SPHRefineParticles; collective;
+        the case needs some -<body>_refine). Returns the number split over all ranks."""
+        self._check_views("refine_particles()")
+        return self._c.refine_particles([int(i) for i in local_indices])
+
     def add_particle_copies(self, sources, positions):
         """Add copies of owned particles sources (local indices) at positions (n x dim; collective)."""
         self._check_views("add_particle_copies()")

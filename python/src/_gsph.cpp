@@ -296,6 +296,12 @@ public:
   }
 
   void RemoveParticles(const std::vector<PetscInt> &idx) { Call([&] { return SPHRemoveParticles(sph_, (PetscInt)idx.size(), idx.data()); }, true, true); }
+  long long RefineParticles(const std::vector<PetscInt> &idx)
+  {
+    PetscInt64 total = 0;
+    Call([&] { return SPHRefineParticles(sph_, (PetscInt)idx.size(), idx.data(), &total); }, true, true);
+    return (long long)total;
+  }
   void AddParticleCopies(const std::vector<PetscInt> &src, py::array_t<double, py::array::c_style | py::array::forcecast> x)
   {
     PetscInt dim = Dimension();
@@ -480,6 +486,7 @@ PYBIND11_MODULE(_gsph, m)
     .def("failure_line", &Solver::FailureLine)
     .def("probe", &Solver::Probe)
     .def("remove_particles", &Solver::RemoveParticles)
+    .def("refine_particles", &Solver::RefineParticles)
     .def("add_particle_copies", &Solver::AddParticleCopies)
     .def("ts", &Solver::TS)
     .def("comm", &Solver::Comm);

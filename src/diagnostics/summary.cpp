@@ -53,6 +53,20 @@ PetscErrorCode SPHWriteSummary(SPH sph, const char file[])
       if (sph->history[i + 6] == sph->history[i + 6]) simax = PetscMax(simax, sph->history[i + 6]);
     }
   }
+  std::vector<PetscInt64> bylevel; /* refinement: the particles of each level */
+  if (sph->refine) {
+    PetscInt  n, top = 0, gtop;
+    PetscInt *level;
+    PetscCall(DMSwarmGetLocalSize(sph->sw, &n));
+    PetscCall(DMSwarmGetField(sph->sw, SPH_FIELD_LEVEL, NULL, NULL, (void **)&level));
+    for (PetscInt p = 0; p < n; p++) top = PetscMax(top, level[p]);
+    PetscCall(MPIU_Allreduce(&top, &gtop, 1, MPIU_INT, MPI_MAX, comm));
+    std::vector<PetscInt64> cnt(gtop + 1, 0);
+    bylevel.assign(gtop + 1, 0);
+    for (PetscInt p = 0; p < n; p++) cnt[level[p]]++;
+    PetscCall(DMSwarmRestoreField(sph->sw, SPH_FIELD_LEVEL, NULL, NULL, (void **)&level));
+    PetscCallMPI(MPI_Allreduce(cnt.data(), bylevel.data(), (PetscMPIInt)cnt.size(), MPIU_INT64, MPI_SUM, comm));
+  }
   PetscCall(SPHMakeParentDirectory_Private(comm, file));
   if (rank == 0) {
     char  tmp[PETSC_MAX_PATH_LEN + 8];
@@ -109,6 +123,11 @@ PetscErrorCode SPHWriteSummary(SPH sph, const char file[])
     }
     if (sph->strength_factor != 1) fprintf(fp, "  \"strength_reduction\": %.10g,\n", (double)sph->strength_factor);
     if (sph->kinetic_damping) fprintf(fp, "  \"kinetic_damping_resets\": %d,\n", (int)sph->nresets);
+    if (sph->refine) {
+      fprintf(fp, "  \"refinement\": {\"pattern\": \"%s\", \"daughters\": %d, \"epsilon\": %.10g, \"alpha\": %.10g, \"splits\": %lld, \"split_steps\": %d, \"particles_by_level\": [", sph->refine_pattern->name, (int)sph->refine_pattern->M, (double)sph->refine_eps, (double)sph->refine_alpha, (long long)sph->refine_splits, (int)sph->refine_events);
+      for (size_t l = 0; l < bylevel.size(); l++) fprintf(fp, "%s%lld", l ? ", " : "", (long long)bylevel[l]);
+      fprintf(fp, "]},\n");
+    }
     if (sph->probe_set) {
       const PetscInt   ns = (PetscInt)(sph->probe_history.size() / 4);
       const PetscReal *ph = sph->probe_history.data();

@@ -215,6 +215,12 @@ PetscErrorCode SPHWriteCheckpoint(SPH sph, const char file[])
       const PetscInt rec = SPH_HISTORY_RECORD;
       PetscCall(PetscViewerHDF5WriteAttribute(viewer, "/", "history_record", PETSC_INT, &rec));
     }
+    if (sph->refine) { /* dynamic refinement: the last step checked, the splits so far */
+      const long splits = (long)sph->refine_splits;
+      PetscCall(PetscViewerHDF5WriteAttribute(viewer, "/", "refine_checked", PETSC_INT, &sph->refine_checked));
+      PetscCall(PetscViewerHDF5WriteAttribute(viewer, "/", "refine_events", PETSC_INT, &sph->refine_events));
+      PetscCall(PetscViewerHDF5WriteAttribute(viewer, "/", "refine_splits", PETSC_LONG, &splits));
+    }
   }
 
   PetscCall(PetscViewerHDF5PushGroup(viewer, "/particles"));
@@ -254,6 +260,18 @@ PetscErrorCode SPHWriteCheckpoint(SPH sph, const char file[])
     for (PetscInt p = 0; p < n; p++) buf[p] = (PetscReal)body[p];
     PetscCall(DMSwarmRestoreField(sph->sw, SPH_FIELD_BODY, NULL, NULL, (void **)&body));
     PetscCall(WriteArray(comm, viewer, "body", n, 1, buf.data()));
+    if (sph->refine) {
+      PetscInt   *level;
+      PetscInt64 *mother;
+      PetscCall(DMSwarmGetField(sph->sw, SPH_FIELD_LEVEL, NULL, NULL, (void **)&level));
+      for (PetscInt p = 0; p < n; p++) buf[p] = (PetscReal)level[p];
+      PetscCall(DMSwarmRestoreField(sph->sw, SPH_FIELD_LEVEL, NULL, NULL, (void **)&level));
+      PetscCall(WriteArray(comm, viewer, "level", n, 1, buf.data()));
+      PetscCall(DMSwarmGetField(sph->sw, SPH_FIELD_MOTHER, NULL, NULL, (void **)&mother));
+      for (PetscInt p = 0; p < n; p++) buf[p] = (PetscReal)mother[p];
+      PetscCall(DMSwarmRestoreField(sph->sw, SPH_FIELD_MOTHER, NULL, NULL, (void **)&mother));
+      PetscCall(WriteArray(comm, viewer, "mother", n, 1, buf.data()));
+    }
   }
   PetscCall(PetscViewerHDF5PopGroup(viewer));
 
@@ -401,6 +419,19 @@ static PetscErrorCode ReadCheckpoint(SPH sph, const char file[], int trailer)
   PetscCall(ReadAttr(comm, viewer, file, "wall_violations", PETSC_INT, &sph->wall_violations));
   PetscCall(ReadAttr(comm, viewer, file, "n_output_times", PETSC_LONG, &nt));
   PetscCall(ReadAttr(comm, viewer, file, "n_history", PETSC_LONG, &nh));
+  if (sph->refine) {
+    PetscBool has;
+    long      splits = 0;
+    PetscCall(PetscViewerHDF5HasAttribute(viewer, "/", "refine_checked", &has));
+    sph->refine_checked = -1;
+    sph->refine_events  = 0;
+    if (has) {
+      PetscCall(ReadAttr(comm, viewer, file, "refine_checked", PETSC_INT, &sph->refine_checked));
+      PetscCall(ReadAttr(comm, viewer, file, "refine_events", PETSC_INT, &sph->refine_events));
+      PetscCall(ReadAttr(comm, viewer, file, "refine_splits", PETSC_LONG, &splits));
+    }
+    sph->refine_splits = splits;
+  }
   /* the header in range (a checkpoint of format <= 3 has no checksum: a damaged value shows here) */
   {
     const char *bad = NULL;
@@ -481,6 +512,41 @@ static PetscErrorCode ReadCheckpoint(SPH sph, const char file[], int trailer)
     PetscCall(DMSwarmRestoreField(sph->sw, SPH_FIELD_ID, NULL, NULL, (void **)&id));
     PetscCallMPI(MPI_Allreduce(&badid, &gbadid, 1, MPIU_INT64, MPI_MAX, comm));
     PetscCheck(gbadid < 0, comm, PETSC_ERR_FILE_UNEXPECTED, "-sph_restart %s: a particle id is not an integer in [0, next_id = %ld): a corrupted checkpoint", file, next_id);
+    /* refinement levels (a checkpoint without them: every particle of level 0) */
+    std::vector<PetscInt> lev(n, 0);
+    {
+      PetscBool has;
+      PetscCall(PetscViewerHDF5HasDataset(viewer, "/particles/level", &has));
+      if (has && sph->refine) {
+        PetscInt   *level;
+        PetscInt64 *mother;
+        PetscInt    badl = -1, gbadl;
+        PetscCall(ReadArray(comm, viewer, file, "/particles", "level", n, 1, buf.data()));
+        PetscCall(DMSwarmGetField(sph->sw, SPH_FIELD_LEVEL, NULL, NULL, (void **)&level));
+        for (PetscInt p = 0; p < n; p++) {
+          if (!(buf[p] >= 0 && buf[p] <= 16 && buf[p] == PetscFloorReal(buf[p]))) badl = p;
+          level[p] = lev[p] = badl == p ? 0 : (PetscInt)buf[p];
+        }
+        PetscCall(DMSwarmRestoreField(sph->sw, SPH_FIELD_LEVEL, NULL, NULL, (void **)&level));
+        PetscCall(MPIU_Allreduce(&badl, &gbadl, 1, MPIU_INT, MPI_MAX, comm));
+        PetscCheck(gbadl < 0, comm, PETSC_ERR_FILE_UNEXPECTED, "-sph_restart %s: a particle's refinement level is not an integer in [0, 16]: a corrupted checkpoint", file);
+        PetscCall(ReadArray(comm, viewer, file, "/particles", "mother", n, 1, buf.data()));
+        PetscCall(DMSwarmGetField(sph->sw, SPH_FIELD_MOTHER, NULL, NULL, (void **)&mother));
+        for (PetscInt p = 0; p < n; p++) mother[p] = (buf[p] >= -1 && buf[p] < (PetscReal)next_id) ? (PetscInt64)buf[p] : -1;
+        PetscCall(DMSwarmRestoreField(sph->sw, SPH_FIELD_MOTHER, NULL, NULL, (void **)&mother));
+      } else if (sph->refine) {
+        PetscInt   *level;
+        PetscInt64 *mother;
+        PetscCall(DMSwarmGetField(sph->sw, SPH_FIELD_LEVEL, NULL, NULL, (void **)&level));
+        PetscCall(DMSwarmGetField(sph->sw, SPH_FIELD_MOTHER, NULL, NULL, (void **)&mother));
+        for (PetscInt p = 0; p < n; p++) {
+          level[p]  = 0;
+          mother[p] = -1;
+        }
+        PetscCall(DMSwarmRestoreField(sph->sw, SPH_FIELD_MOTHER, NULL, NULL, (void **)&mother));
+        PetscCall(DMSwarmRestoreField(sph->sw, SPH_FIELD_LEVEL, NULL, NULL, (void **)&level));
+      }
+    }
     PetscCall(ReadArray(comm, viewer, file, "/particles", "body", n, 1, buf.data()));
     PetscCall(DMSwarmGetField(sph->sw, SPH_FIELD_BODY, NULL, NULL, (void **)&body));
     PetscInt badh = -1, gbadh;
@@ -488,20 +554,20 @@ static PetscErrorCode ReadCheckpoint(SPH sph, const char file[], int trailer)
       const bool ok = buf[p] >= 0 && buf[p] < sph->nbodies && buf[p] == PetscFloorReal(buf[p]);
       body[p]       = ok ? (PetscInt)buf[p] : 0;
       if (!ok) badbody = PETSC_MAX_INT;
-      /* each particle's h is its body's h_factor dp (exact: the same product of the same options) */
-      else if (hbuf[p] != sph->bodies[body[p]].hfac * sph->bodies[body[p]].dp) badh = body[p];
+      /* each particle's h is its body's h_factor dp alpha^level (exact: the same products of the same options) */
+      else if (hbuf[p] != SPHRefineLevelH_Private(sph, &sph->bodies[body[p]], lev[p])) badh = body[p];
     }
     PetscCall(MPIU_Allreduce(&badbody, &gbad, 1, MPIU_INT, MPI_MAX, comm));
     PetscCall(MPIU_Allreduce(&badh, &gbadh, 1, MPIU_INT, MPI_MAX, comm));
     PetscReal hc = -1, ghc = -1;
     for (PetscInt p = 0; p < n && gbadh >= 0; p++)
-      if (body[p] == gbadh && hbuf[p] != sph->bodies[gbadh].hfac * sph->bodies[gbadh].dp) hc = hbuf[p];
+      if (body[p] == gbadh && hbuf[p] != SPHRefineLevelH_Private(sph, &sph->bodies[gbadh], lev[p])) hc = hbuf[p];
     if (gbad >= 0 || gbadh >= 0) PetscCall(DMSwarmRestoreField(sph->sw, SPH_FIELD_BODY, NULL, NULL, (void **)&body));
     PetscCheck(gbad < 0, comm, PETSC_ERR_FILE_UNEXPECTED, "-sph_restart %s: a particle's body index is not one of the %" PetscInt_FMT " bodies: a corrupted checkpoint", file, sph->nbodies);
     if (gbadh >= 0) {
       PetscCall(MPIU_Allreduce(&hc, &ghc, 1, MPIU_REAL, MPIU_MAX, comm));
       const SPHBody *B = &sph->bodies[gbadh];
-      SETERRQ(comm, PETSC_ERR_ARG_INCOMP, "-sph_restart %s: body %s has particles of smoothing length %g m in the checkpoint, this case gives h = h_factor dp = %g m (-%sdp, -%sh_factor)", file, B->name, (double)ghc, (double)(B->hfac * B->dp), B->prefix, B->prefix);
+      SETERRQ(comm, PETSC_ERR_ARG_INCOMP, "-sph_restart %s: body %s has particles of smoothing length %g m in the checkpoint, this case gives h = h_factor dp = %g m (-%sdp, -%sh_factor%s)", file, B->name, (double)ghc, (double)(B->hfac * B->dp), B->prefix, B->prefix, sph->refine ? ", times -sph_refine_alpha per refinement level" : "; a refined run's checkpoint needs its -<body>_refine options");
     }
     PetscCall(DMSwarmGetField(sph->sw, SPH_FIELD_STATE, NULL, NULL, (void **)&state));
     if (version >= 3 || !sph->has_solid) std::copy(sbuf.begin(), sbuf.end(), state);

@@ -19,9 +19,17 @@
 
 const char *const SPHOutputFields_Private[SPH_OUTPUT_NBASE] = {"velocity", "density", "pressure", "mass", "h", "id", "body", "kind", "rank", "stress", "plastic_strain", "displacement"};
 
-PetscInt SPHOutputNumberOfFields_Private(SPH sph) { return SPH_OUTPUT_NBASE + (PetscInt)sph->extra_outputs.size(); }
+static const char *const SPHOutputRefineFields[2] = {"level", "mother"};
 
-const char *SPHOutputFieldName_Private(SPH sph, PetscInt f) { return f < SPH_OUTPUT_NBASE ? SPHOutputFields_Private[f] : sph->extra_outputs[f - SPH_OUTPUT_NBASE].first.c_str(); }
+PetscInt SPHOutputNumberOfFields_Private(SPH sph) { return SPH_OUTPUT_NBASE + (PetscInt)sph->extra_outputs.size() + (sph->refine ? 2 : 0); }
+
+const char *SPHOutputFieldName_Private(SPH sph, PetscInt f)
+{
+  const PetscInt ne = (PetscInt)sph->extra_outputs.size();
+  if (f < SPH_OUTPUT_NBASE) return SPHOutputFields_Private[f];
+  if (f < SPH_OUTPUT_NBASE + ne) return sph->extra_outputs[f - SPH_OUTPUT_NBASE].first.c_str();
+  return SPHOutputRefineFields[f - SPH_OUTPUT_NBASE - ne];
+}
 
 int SPHOutputComponents_Private(SPH sph, const char name[])
 {

@@ -41,7 +41,8 @@ PETSC_INTERN PetscErrorCode SPHMakeParentDirectory_Private(MPI_Comm, const char[
 PETSC_INTERN PetscErrorCode SPHReduceErrno_Private(MPI_Comm, int, int *, PetscMPIInt *);
 
 /* The particle fields of every output file (VTK and HDF5/XDMF alike): the 12 of every case, then the
-   history outputs the case's material models declare (sph->extra_outputs); and the components each
+   history outputs the case's material models declare (sph->extra_outputs), then with dynamic
+   refinement the particle's level and its mother's id (-1: none); and the components each
    is written with: vectors padded to 3, the stress as the 6 of a symmetric tensor (xx yy zz xy yz
    xz, VTK's order), a model's output with its own size, the rest scalars. */
 #define SPH_OUTPUT_NBASE 12

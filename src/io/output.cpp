@@ -87,6 +87,22 @@ PetscErrorCode SPHGetParticleField(SPH sph, const char name[], PetscInt *n, Pets
     for (PetscInt p = 0; p < np; p++) buf[p] = (PetscReal)id[p];
     PetscCall(DMSwarmRestoreField(sph->sw, SPH_FIELD_ID, NULL, NULL, (void **)&id));
   }
+  if (sph->refine) {
+    PetscCall(PetscStrcmp(name, "level", &match));
+    if (match) {
+      PetscInt *l;
+      PetscCall(DMSwarmGetField(sph->sw, SPH_FIELD_LEVEL, NULL, NULL, (void **)&l));
+      for (PetscInt p = 0; p < np; p++) buf[p] = (PetscReal)l[p];
+      PetscCall(DMSwarmRestoreField(sph->sw, SPH_FIELD_LEVEL, NULL, NULL, (void **)&l));
+    }
+    PetscCall(PetscStrcmp(name, "mother", &match));
+    if (match) {
+      PetscInt64 *m;
+      PetscCall(DMSwarmGetField(sph->sw, SPH_FIELD_MOTHER, NULL, NULL, (void **)&m));
+      for (PetscInt p = 0; p < np; p++) buf[p] = (PetscReal)m[p];
+      PetscCall(DMSwarmRestoreField(sph->sw, SPH_FIELD_MOTHER, NULL, NULL, (void **)&m));
+    }
+  }
   PetscCall(PetscStrcmp(name, "body", &match));
   if (match) {
     PetscInt *b;

@@ -150,14 +150,28 @@ PetscErrorCode SPHPartitionRebalance_Private(SPH sph, PetscBool force)
   PetscFunctionReturn(0);
 }
 
+/* GSPH's fields of the swarm (DMSwarm's own rank and pid not included): the five of every case,
+   and the refinement level and mother of a refined case. */
+void SPHSwarmFields_Private(SPH sph, std::vector<const char *> &fields)
+{
+  fields = {SPH_FIELD_STATE, SPH_FIELD_MASS, SPH_FIELD_H, SPH_FIELD_ID, SPH_FIELD_BODY};
+  if (sph->refine) {
+    fields.push_back(SPH_FIELD_LEVEL);
+    fields.push_back(SPH_FIELD_MOTHER);
+  }
+}
+
 /* Reorder (and optionally truncate) every swarm field: new point i takes old point perm[i]. */
 static PetscErrorCode SPHPermuteFields(SPH sph, const std::vector<PetscInt> &perm)
 {
-  const char *fields[] = {SPH_FIELD_STATE, SPH_FIELD_MASS, SPH_FIELD_H, SPH_FIELD_ID, SPH_FIELD_BODY, DMSwarmField_rank, DMSwarmField_pid};
+  std::vector<const char *> fields;
   const PetscInt nnew  = (PetscInt)perm.size();
   std::vector<char> tmp;
 
   PetscFunctionBegin;
+  SPHSwarmFields_Private(sph, fields);
+  fields.push_back(DMSwarmField_rank);
+  fields.push_back(DMSwarmField_pid);
   for (const char *f : fields) {
     PetscInt      bs;
     PetscDataType type;
@@ -247,9 +261,15 @@ PetscErrorCode SPHAddParticleCopies(SPH sph, PetscInt nadd, const PetscInt src[]
   MPI_Comm   comm = PetscObjectComm((PetscObject)sph);
   PetscInt   n;
   PetscInt64 off = 0, nadd64 = nadd, total = 0;
-  const char *fields[] = {SPH_FIELD_STATE, SPH_FIELD_MASS, SPH_FIELD_H, SPH_FIELD_BODY};
+  std::vector<const char *> fields;
 
   PetscFunctionBegin;
+  SPHSwarmFields_Private(sph, fields);
+  for (auto it = fields.begin(); it != fields.end(); ++it)
+    if (!strcmp(*it, SPH_FIELD_ID)) { /* the copies get new ids */
+      fields.erase(it);
+      break;
+    }
   PetscCall(DMSwarmGetLocalSize(sph->sw, &n));
   for (PetscInt i = 0; i < nadd; i++) PetscCheck(src[i] >= 0 && src[i] < n, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "SPHAddParticleCopies: source index %" PetscInt_FMT " is outside [0, %" PetscInt_FMT ")", src[i], n);
   PetscCallMPI(MPI_Exscan(&nadd64, &off, 1, MPIU_INT64, MPI_SUM, comm));

@@ -80,6 +80,8 @@ PetscErrorCode SPHGetParticleFieldArray(SPH sph, const char name[], PetscInt *n,
   else if (!strcmp(name, "h")) { field = SPH_FIELD_H; off = 0; }
   else if (!strcmp(name, "id")) { field = SPH_FIELD_ID; t = PETSC_INT64; off = 0; }
   else if (!strcmp(name, "body")) { field = SPH_FIELD_BODY; t = PETSC_INT; off = 0; }
+  else if (!strcmp(name, "level")) { field = SPH_FIELD_LEVEL; t = PETSC_INT; off = 0; }
+  else if (!strcmp(name, "mother")) { field = SPH_FIELD_MOTHER; t = PETSC_INT64; off = 0; }
   else if (sph->has_solid && strcmp(name, "pressure") && strcmp(name, "kind") && strcmp(name, "rank")) {
     /* a material's history output: in place when every body keeps it at the same offset */
     PetscInt o, sz;

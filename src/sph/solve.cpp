@@ -16,6 +16,46 @@
 #include <petscdmswarm.h>
 #include <cmath>
 
+/* Between steps, when the topology may change: particles out of the domain removed, the partition
+   rebalanced, migration, the Morton re-sort every -sph_sort_interval steps, the TS work vectors
+   reset where the local sizes changed, halo and Verlet lists rebuilt. */
+static PetscErrorCode SPHRebuild(SPH sph)
+{
+  PetscInt       n;
+  const PetscInt dim = sph->dim, bs = sph->bs;
+
+  PetscFunctionBegin;
+  PetscCall(SPHRemoveOutside_Private(sph));
+  PetscCall(SPHPartitionRebalance_Private(sph, PETSC_FALSE));
+  PetscCall(SPHMigrate_Private(sph));
+  if (sph->step >= sph->next_sort) {
+    PetscCall(SPHSortMorton_Private(sph));
+    sph->next_sort = sph->step + sph->sort_interval;
+  }
+  PetscCall(DMSwarmGetLocalSize(sph->sw, &n));
+  /* Collective: every rank resets when any local size changed. A reset on some ranks only would
+     make them create PETSc objects (the new TS work vectors) that the others do not, and the
+     communicator's tag counters would then disagree: later PetscSF set-ups hang. */
+  PetscInt changed = (n != sph->nlocal_ts), anychanged;
+  PetscCall(MPIU_Allreduce(&changed, &anychanged, 1, MPIU_INT, MPI_MAX, PetscObjectComm((PetscObject)sph)));
+  if (anychanged) {
+    DM tdm;
+    PetscCall(TSReset(sph->ts));
+    PetscCall(TSGetDM(sph->ts, &tdm));
+    PetscCall(DMClearGlobalVectors(tdm));
+    sph->nlocal_ts = n;
+  }
+  PetscCall(SPHHaloBuild_Private(sph));
+  PetscCall(SPHNeighboursBuild_Private(sph));
+  sph->X0.resize((size_t)n * dim);
+  for (PetscInt p = 0; p < n; p++)
+    for (PetscInt d = 0; d < dim; d++) sph->X0[p * dim + d] = sph->X[p * bs + d];
+  sph->rebuild = PETSC_FALSE;
+  sph->nrebuild++;
+  PetscCall(TSSPHVerletInvalidate_Private(sph->ts));
+  PetscFunctionReturn(0);
+}
+
 PetscErrorCode SPHPrepareStep_Private(SPH sph)
 {
   PetscInt   n;
@@ -40,39 +80,17 @@ PetscErrorCode SPHPrepareStep_Private(SPH sph)
     PetscCall(MPIU_Allreduce(&dmax, &gmax, 1, MPIU_REAL, MPIU_MAX, PetscObjectComm((PetscObject)sph)));
     rebuild = (PetscBool)(PetscSqrtReal(gmax) > 0.25 * sph->skin * sph->kernel.kappa * sph->hmax);
   }
-  if (rebuild) {
-    PetscCall(SPHRemoveOutside_Private(sph));
-    PetscCall(SPHPartitionRebalance_Private(sph, PETSC_FALSE));
-    PetscCall(SPHMigrate_Private(sph));
-    if (sph->step >= sph->next_sort) {
-      PetscCall(SPHSortMorton_Private(sph));
-      sph->next_sort = sph->step + sph->sort_interval;
-    }
-    PetscCall(DMSwarmGetLocalSize(sph->sw, &n));
-    /* Collective: every rank resets when any local size changed. A reset on some ranks only would
-       make them create PETSc objects (the new TS work vectors) that the others do not, and the
-       communicator's tag counters would then disagree: later PetscSF set-ups hang. */
-    PetscInt changed = (n != sph->nlocal_ts), anychanged;
-    PetscCall(MPIU_Allreduce(&changed, &anychanged, 1, MPIU_INT, MPI_MAX, PetscObjectComm((PetscObject)sph)));
-    if (anychanged) {
-      DM tdm;
-      PetscCall(TSReset(sph->ts));
-      PetscCall(TSGetDM(sph->ts, &tdm));
-      PetscCall(DMClearGlobalVectors(tdm));
-      sph->nlocal_ts = n;
-    }
-    PetscCall(SPHHaloBuild_Private(sph));
-    PetscCall(SPHNeighboursBuild_Private(sph));
-    sph->X0.resize((size_t)n * dim);
-    for (PetscInt p = 0; p < n; p++)
-      for (PetscInt d = 0; d < dim; d++) sph->X0[p * dim + d] = sph->X[p * bs + d];
-    sph->rebuild = PETSC_FALSE;
-    sph->nrebuild++;
-    PetscCall(TSSPHVerletInvalidate_Private(sph->ts));
-  } else {
+  if (rebuild) PetscCall(SPHRebuild(sph));
+  else {
     PetscCall(DMSwarmGetField(sph->sw, SPH_FIELD_STATE, NULL, NULL, (void **)&state));
     PetscCall(SPHHaloUpdateState_Private(sph, state));
     PetscCall(DMSwarmRestoreField(sph->sw, SPH_FIELD_STATE, NULL, NULL, (void **)&state));
+  }
+  if (sph->refine && sph->refine_checked != sph->step) { /* dynamic refinement: split where the criteria fire, then rebuild */
+    PetscInt64 nsplit;
+    sph->refine_checked = sph->step;
+    PetscCall(SPHRefineApply_Private(sph, &nsplit));
+    if (nsplit) PetscCall(SPHRebuild(sph));
   }
   sph->prepared = PETSC_TRUE;
   if (sph->amax < 0) { /* first step of a fresh run: the force condition needs the initial accelerations */

@@ -75,6 +75,7 @@ PetscErrorCode SPHCreate(MPI_Comm comm, SPH *out)
   new (&sph->fos_trial_creep) std::vector<PetscReal>();
   new (&sph->fos_trial_failed) std::vector<int>();
   new (&sph->extra_outputs) std::vector<std::pair<std::string, PetscInt>>();
+  new (&sph->Gv) std::vector<PetscReal>();
   sph->rebuild = PETSC_TRUE;
   sph->dim                 = 2;
   sph->cfl                 = 0.5;
@@ -108,6 +109,11 @@ PetscErrorCode SPHCreate(MPI_Comm comm, SPH *out)
   sph->unit_grad           = MPI_DATATYPE_NULL;
   sph->options_strict      = PETSC_TRUE;
   sph->monitored_step      = -1;
+  sph->refine_eps          = -1; /* the kernel's default, from the error and stability maps */
+  sph->refine_alpha        = -1;
+  sph->refine_interval     = 1;
+  sph->refine_checked      = -1;
+  PetscCall(PetscStrcpy(sph->refine_pattern_name, "lattice"));
   PetscCall(PetscStrcpy(sph->kernel_type, "cubic"));
   PetscCall(PetscStrcpy(sph->output_dir, "output"));
   *out = sph;
@@ -230,6 +236,7 @@ static PetscErrorCode SPHBodySetFromOptions(SPH sph, SPHBody *b, PetscReal dp_de
       PetscCheck(b->k0 > 0, comm, PETSC_ERR_ARG_OUTOFRANGE, "body %s: -%sk0 %g must be > 0", b->name, b->prefix, (double)b->k0);
     }
   }
+  PetscCall(SPHRefineBodySetFromOptions_Private(sph, b));
   PetscCall(SPHBodyCheckDomain_Private(sph, b));
   PetscFunctionReturn(0);
 }
@@ -378,6 +385,10 @@ static PetscErrorCode SPHSetFromOptions_Read(SPH sph)
   PetscCall(PetscOptionsInt("-sph_monitor", "Print a progress line (step, t, dt, N, mass, kinetic energy, elapsed, ETA) every this many steps (0: off)", "SPHMonitorSet", sph->monitor_interval, &sph->monitor_interval, NULL));
   PetscOptionsHeadEnd();
 
+  PetscOptionsHeadBegin(PetscOptionsObject, "Dynamic refinement (the criteria: -<body>_refine)");
+  PetscCall(SPHRefineSetFromOptions_Private(sph, PetscOptionsObject));
+  PetscOptionsHeadEnd();
+
   PetscOptionsHeadBegin(PetscOptionsObject, "Factor of safety by strength reduction");
   PetscCall(SPHFactorOfSafetySetFromOptions_Private(sph, PetscOptionsObject));
   PetscOptionsHeadEnd();
@@ -419,9 +430,11 @@ static PetscErrorCode SPHSetFromOptions_Read(SPH sph)
     PetscCall(PetscSNPrintf(sh->prefix, sizeof(sh->prefix), "%s_", sh->name));
     PetscCall(SPHBodyReadGeometry_Private(sph, sh, PETSC_FALSE));
   }
+  sph->refine = PETSC_FALSE;
   for (PetscInt b = 0; b < sph->nbodies; b++) {
     PetscCall(SPHBodySetFromOptions(sph, &sph->bodies[b], dp, hfac));
     sph->bparams[b] = sph->bodies[b].p;
+    if (sph->bodies[b].refine.criterion != SPH_REFINE_NONE) sph->refine = PETSC_TRUE;
   }
   {
     PetscBool moving = PETSC_FALSE;
@@ -479,6 +492,8 @@ PetscErrorCode SPHSetUp(SPH sph)
   for (PetscInt b = 0; b < sph->nbodies; b++)
     if (sph->bodies[b].kind == SPH_BODY_SOLID) sph->has_solid = 1;
   PetscCall(SPHMaterialSetUpLayout_Private(sph));
+  for (PetscInt b = 0; b < sph->nbodies; b++)
+    PetscCheck(sph->bodies[b].refine.criterion != SPH_REFINE_PLASTIC || sph->bparams[b].ep >= 0, comm, PETSC_ERR_ARG_INCOMP, "body %s: -%srefine plastic_strain, but its material %s has no plastic strain", sph->bodies[b].name, sph->bodies[b].prefix, sph->bodies[b].material);
   sph->bs = 2 * sph->dim + 1 + (sph->has_solid ? 12 + sph->dim + sph->nhist : 0);
   PetscCallMPI(MPI_Type_contiguous((PetscMPIInt)sph->bs, MPIU_REAL, &sph->unit_state));
   PetscCallMPI(MPI_Type_commit(&sph->unit_state));
@@ -498,6 +513,10 @@ PetscErrorCode SPHSetUp(SPH sph)
   PetscCall(DMSwarmRegisterPetscDatatypeField(sph->sw, SPH_FIELD_H, 1, PETSC_REAL));
   PetscCall(DMSwarmRegisterPetscDatatypeField(sph->sw, SPH_FIELD_ID, 1, PETSC_INT64));
   PetscCall(DMSwarmRegisterPetscDatatypeField(sph->sw, SPH_FIELD_BODY, 1, PETSC_INT));
+  if (sph->refine) {
+    PetscCall(DMSwarmRegisterPetscDatatypeField(sph->sw, SPH_FIELD_LEVEL, 1, PETSC_INT));
+    PetscCall(DMSwarmRegisterPetscDatatypeField(sph->sw, SPH_FIELD_MOTHER, 1, PETSC_INT64));
+  }
   PetscCall(DMSwarmFinalizeFieldRegister(sph->sw));
   PetscCall(DMSwarmSetLocalSizes(sph->sw, 0, 16));
 
@@ -505,6 +524,20 @@ PetscErrorCode SPHSetUp(SPH sph)
     PetscCall(SPHCheckpointRead_Private(sph, sph->restart_file));
   } else {
     PetscCall(SPHCreateBodies_Private(sph));
+    if (sph->refine) { /* the lattice's particles: level 0, no mother */
+      PetscInt    n;
+      PetscInt   *level;
+      PetscInt64 *mother;
+      PetscCall(DMSwarmGetLocalSize(sph->sw, &n));
+      PetscCall(DMSwarmGetField(sph->sw, SPH_FIELD_LEVEL, NULL, NULL, (void **)&level));
+      PetscCall(DMSwarmGetField(sph->sw, SPH_FIELD_MOTHER, NULL, NULL, (void **)&mother));
+      for (PetscInt p = 0; p < n; p++) {
+        level[p]  = 0;
+        mother[p] = -1;
+      }
+      PetscCall(DMSwarmRestoreField(sph->sw, SPH_FIELD_MOTHER, NULL, NULL, (void **)&mother));
+      PetscCall(DMSwarmRestoreField(sph->sw, SPH_FIELD_LEVEL, NULL, NULL, (void **)&level));
+    }
     PetscCall(SPHPartitionSetUp_Private(sph));
     PetscCall(SPHPartitionRebalance_Private(sph, PETSC_TRUE));
     PetscCall(SPHMigrate_Private(sph));
@@ -622,6 +655,7 @@ PetscErrorCode SPHDestroy(SPH *sph)
     (*sph)->ghost_shift.~vector<std::pair<PetscInt, PetscInt>>();
     (*sph)->probe_history.~vector<PetscReal>();
     (*sph)->extra_outputs.~vector<std::pair<std::string, PetscInt>>();
+    (*sph)->Gv.~vector<PetscReal>();
   }
   PetscCall(PetscHeaderDestroy(sph));
   PetscFunctionReturn(0);

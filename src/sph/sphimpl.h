@@ -31,6 +31,8 @@
 #define SPH_FIELD_H     "h"
 #define SPH_FIELD_ID    "id"
 #define SPH_FIELD_BODY  "body"
+#define SPH_FIELD_LEVEL  "level"  /* dynamic refinement only: PETSC_INT, 0 for a particle of the initial lattice */
+#define SPH_FIELD_MOTHER "mother" /* dynamic refinement only: PETSC_INT64, the id of the particle split into this one (-1: none) */
 
 /* What a body's particles are. Walls are fixed (or prescribed-motion) boundary particles. */
 typedef enum { SPH_BODY_FLUID = 0, SPH_BODY_WALL = 1, SPH_BODY_SOLID = 2 } SPHBodyKind;
@@ -60,6 +62,19 @@ typedef struct {
   alignas(16) unsigned char mparams[SPH_MATERIAL_PARAMS_SIZE]; /* the model's Params (src/material/model.h) */
 } SPHBodyParams;
 
+/* Dynamic refinement of a body (src/refine/refine.cpp): when a particle is split. */
+typedef enum { SPH_REFINE_NONE = 0, SPH_REFINE_STRAIN, SPH_REFINE_PLASTIC, SPH_REFINE_VELOCITY_GRADIENT, SPH_REFINE_REGION } SPHRefineCriterion;
+PETSC_EXTERN const char *const SPHRefineCriteria[];
+typedef struct {
+  PetscInt  criterion;       /* SPHRefineCriterion */
+  PetscReal threshold;       /* strain: eps_xx^2 + eps_yy^2 + eps_zz^2 [-]; plastic: equivalent plastic strain [-]; velocity gradient: |grad v| [1/s] */
+  PetscInt  max_level;       /* a particle of this level is not split again */
+  PetscReal min_spacing;     /* no daughter spacing below this [m] (0: none) */
+  PetscBool box_set;         /* region: the box */
+  PetscReal box_lo[3], box_hi[3];
+  PetscInt  shape;           /* region: a cutting shape of -sph_shapes (-1: none) */
+} SPHBodyRefine;
+
 /* A body: a set of particles created from a shape, with its own option prefix "<name>_". The same
    record holds a cutting shape of -sph_shapes (a region without particles). */
 typedef struct {
@@ -85,6 +100,7 @@ typedef struct {
   PetscInt    layers;        /* tank: number of wall particle layers */
   PetscBool   open_top;      /* tank: no lid */
   char        material[64];  /* material type name (fluids: "fluid") */
+  SPHBodyRefine refine;      /* dynamic refinement (criterion SPH_REFINE_NONE: off) */
   SPHBodyParams p;
 } SPHBody;
 
@@ -213,6 +229,17 @@ struct _p_SPH {
   PetscBool outdir_cleaned;    /* the stale temporary files of the output directory are removed */
   PetscInt  monitored_step;    /* the last step the monitors were called for (-1: none) */
 
+  /* dynamic refinement (src/refine/refine.cpp) */
+  PetscBool refine;            /* some body has a criterion: the swarm carries "level" and "mother" */
+  char      refine_pattern_name[32];
+  const SPHRefinePattern *refine_pattern;
+  PetscReal refine_eps, refine_alpha; /* daughters eps d_ref apart, h_d = alpha h */
+  PetscInt  refine_interval;   /* steps between checks of the criteria */
+  PetscInt  refine_checked;    /* the step whose check is done (-1: none; checkpointed) */
+  PetscInt64 refine_splits;    /* particles split so far */
+  PetscInt  refine_events;     /* steps at which some particle was split */
+  std::vector<PetscReal> Gv;   /* owned: |grad v| of the velocity-gradient criterion */
+
   /* monitors */
   PetscInt      nmon;
   SPHMonitorFn  mon[8];
@@ -253,6 +280,11 @@ PETSC_INTERN PetscErrorCode SPHSolidReturn_Private(SPH, PetscReal *);
 PETSC_INTERN PetscErrorCode SPHMaterialReduceStrength_Private(SPH, PetscReal); /* material/material.cpp */
 PETSC_INTERN PetscErrorCode SPHFactorOfSafetySetFromOptions_Private(SPH, PetscOptionItems *); /* sph/fos.cpp */
 PETSC_INTERN PetscErrorCode SPHFactorOfSafetyCheck_Private(SPH);
+PETSC_INTERN PetscErrorCode SPHRefineSetFromOptions_Private(SPH, PetscOptionItems *); /* refine/refine.cpp */
+PETSC_INTERN PetscErrorCode SPHRefineBodySetFromOptions_Private(SPH, SPHBody *);
+PETSC_INTERN PetscErrorCode SPHRefineApply_Private(SPH, PetscInt64 *);
+PETSC_INTERN PetscReal      SPHRefineLevelH_Private(SPH, const SPHBody *, PetscInt);
+PETSC_INTERN void           SPHSwarmFields_Private(SPH, std::vector<const char *> &); /* partition/partition.cpp: the swarm's own fields */
 #define TSSPHVERLET "sphverlet"
 PETSC_INTERN PetscErrorCode TSCreate_SPHVerlet(TS);                  /* sph/verlet.cpp */
 PETSC_INTERN PetscErrorCode TSSPHVerletInvalidate_Private(TS);

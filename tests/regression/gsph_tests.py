@@ -922,6 +922,112 @@ def test_parallel_equivalence():
     print("max relative position difference over all runs: %.3e (tolerance 1e-12)" % worst)
 
 
+def refine_fields(f):
+    """(ids, position, mass, level, mother, plastic strain, body, time) of an HDF5 output, by id."""
+    with h5py.File(f, "r") as h:
+        ids = np.asarray(h["/particle_fields/id"]).ravel().astype(np.int64)
+        o = np.argsort(ids)
+        g = lambda k: np.asarray(h["/particle_fields/" + k])[o]
+        return (ids[o], np.asarray(h["/particles/position"])[o], g("mass").ravel(), g("level").ravel().astype(int), g("mother").ravel().astype(np.int64),
+                g("plastic_strain").ravel(), g("body").ravel().astype(int), float(np.ravel(h.attrs["time"])[0]))
+
+
+def test_refine():
+    """Dynamic refinement of the aluminium bars (dp 4 mm, lattice pattern, src/refine/refine.cpp):
+    (a) region: with output after every step, no unsplit bar particle is ever inside the refinement
+        box, and every new family of daughters is centred (its centroid is the mother's position at
+        the split) inside it; each daughter has a quarter of the lattice mass exactly, the total mass
+        (exact sum) never changes;
+    (b) plastic strain: at every output no unsplit particle exceeds the threshold (the check runs
+        before the output), the level never exceeds the maximum, and the summary counts the splits;
+    (c) 1, 2 and 3 ranks split the same particles: the same ids, levels and mothers, positions to
+        round-off; (d) a restart of the refined run from a checkpoint equals the uninterrupted run bit
+        for bit on 2 ranks."""
+    import math
+    dp = 0.004
+    m0 = 2650.0 * dp * dp
+    base = case("aluminium_bars2d.yaml") + ["-sph_dp", str(dp), "-sph_output_format", "hdf5", "-sph_monitor", "0"]
+    # (a) region
+    box = (0.12, 0.05, 0.3, 0.2)
+    d = fresh("refine_region")
+    run(base + ["-sph_output_dir", d, "-sph_dt", "5e-5", "-sph_end_time", "0.04", "-sph_output_interval", "5e-5",
+                "-bars_refine", "region", "-bars_refine_box", ",".join(map(str, box))])
+    files = sorted(os.path.join(d, "h5", f) for f in os.listdir(os.path.join(d, "h5")) if f.endswith(".h5"))
+    seen, nfam, mass_total = set(), 0, None
+    for f in files:
+        ids, x, m, lev, mot, ep, body, t = refine_fields(f)
+        bars = body == 0
+        inside = (x[:, 0] >= box[0]) & (x[:, 0] <= box[2]) & (x[:, 1] >= box[1]) & (x[:, 1] <= box[3])
+        if np.any(bars & (lev == 0) & inside):
+            fail("t = %g: %d unsplit particles inside the refinement box" % (t, np.count_nonzero(bars & (lev == 0) & inside)))
+        if np.any(lev > 1):
+            fail("t = %g: level %d above -bars_refine_max_level 1" % (t, lev.max()))
+        if np.any(m[bars & (lev == 1)] != m0 / 4) or np.any(m[bars & (lev == 0)] != m0):
+            fail("t = %g: a bar particle's mass is not m0 or m0/4 exactly" % t)
+        mt = math.fsum(m[bars])
+        mass_total = mt if mass_total is None else mass_total
+        if mt != mass_total:
+            fail("t = %g: the bars' mass %.17g differs from %.17g" % (t, mt, mass_total))
+        for mo in set(mot[lev == 1]) - seen:
+            fam = mot == mo
+            if np.count_nonzero(fam) != 4:
+                fail("mother %d has %d daughters" % (mo, np.count_nonzero(fam)))
+            c = x[fam, :2].mean(axis=0)
+            if not (box[0] - 1e-12 <= c[0] <= box[2] + 1e-12 and box[1] - 1e-12 <= c[1] <= box[3] + 1e-12):
+                fail("t = %g: the daughters of %d are centred at (%g, %g), outside the box" % (t, mo, c[0], c[1]))
+            seen.add(mo)
+            nfam += 1
+    if nfam < 20:
+        fail("only %d particles split in the region run" % nfam)
+    print("region: %d outputs (every step), %d particles split, each family centred inside the box, no unsplit particle inside; mass %.17g kg/m exact" % (len(files), nfam, mass_total))
+
+    # (b), (c) plastic strain on 1, 2, 3 ranks
+    thr = 0.02
+    opts = ["-sph_end_time", "0.08", "-sph_output_interval", "0.01", "-bars_refine", "plastic_strain", "-bars_refine_threshold", str(thr), "-bars_refine_max_level", "1"]
+    res = {}
+    for r in (1, 2, 3):
+        d = fresh("refine_plastic_%d" % r)
+        run(base + opts + ["-sph_output_dir", d, "-sph_summary", os.path.join(d, "summary.json")], ranks=r)
+        for f in sorted(os.listdir(os.path.join(d, "h5"))):
+            if not f.endswith(".h5"):
+                continue
+            ids, x, m, lev, mot, ep, body, t = refine_fields(os.path.join(d, "h5", f))
+            bad = (body == 0) & (lev == 0) & (ep > thr)
+            if np.any(bad):
+                fail("%d ranks, t = %g: %d unsplit particles with plastic strain above %g (max %g)" % (r, t, np.count_nonzero(bad), thr, ep[bad].max()))
+        res[r] = refine_fields(last_h5(d))
+        sm = summary(os.path.join(d, "summary.json"))["refinement"]
+        lev = res[r][3]
+        if sm["splits"] != np.count_nonzero(lev == 1) // 4 or sm["particles_by_level"] != [int(np.count_nonzero(lev == k)) for k in range(lev.max() + 1)]:
+            fail("%d ranks: the summary's refinement %s does not match the output" % (r, sm))
+    ids0, x0, _, lev0, mot0, _, _, t0 = res[1]
+    if np.count_nonzero(lev0) == 0:
+        fail("nothing split at plastic strain %g" % thr)
+    for r in (2, 3):
+        ids, x, m, lev, mot, ep, body, t = res[r]
+        if not (np.array_equal(ids, ids0) and np.array_equal(lev, lev0) and np.array_equal(mot, mot0)):
+            fail("%d ranks split other particles than 1 rank (%d vs %d ids)" % (r, len(ids), len(ids0)))
+        dx = np.max(np.abs(x - x0))
+        print("%d ranks: the same %d ids, levels and mothers as 1 rank; max |dx| %.3e m, t %.17g vs %.17g" % (r, len(ids), dx, t, t0))
+        if dx > 1e-9 or abs(t - t0) > 1e-12 * t0:
+            fail("%d ranks: positions differ from 1 rank beyond round-off (%.3e m)" % (r, dx))
+    print("plastic strain > %g: %d particles split by t = %.3g s into %d daughters; no unsplit particle above it at any output" % (thr, np.count_nonzero(lev0) // 4, t0, np.count_nonzero(lev0)))
+
+    # (d) restart on 2 ranks
+    common = base + ["-sph_end_time", "1", "-sph_max_steps", "900", "-sph_output_interval", "10", "-bars_refine", "plastic_strain", "-bars_refine_threshold", str(thr)]
+    da, db = fresh("refine_restart_a"), fresh("refine_restart_b")
+    run(common + ["-sph_output_dir", da, "-sph_checkpoint_interval", "450"], ranks=2)
+    chk = os.path.join(da, "checkpoint_00000450.h5")
+    run(common + ["-sph_output_dir", db, "-sph_restart", chk], ranks=2)
+    a, b = refine_fields(last_h5(da)), refine_fields(last_h5(db))
+    for k, name in enumerate(["id", "position", "mass", "level", "mother", "plastic strain", "body", "time"]):
+        if not np.array_equal(np.asarray(a[k]), np.asarray(b[k])):
+            fail("restarted refined run: %s differs from the uninterrupted run" % name)
+    with h5py.File(chk, "r") as h:
+        nsplit_chk = int(np.count_nonzero(np.asarray(h["/particles/level"])))
+    print("restart from step 450 (%d refined particles in the checkpoint) equals the uninterrupted run at step 900 bit for bit (%d refined)" % (nsplit_chk, np.count_nonzero(a[3])))
+
+
 def test_restart():
     """A run restarted from a checkpoint equals the uninterrupted run bit for bit, on 1 and 2 ranks."""
     for ranks in (1, 2):
