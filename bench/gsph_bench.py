@@ -60,6 +60,7 @@ def main():
     ap.add_argument("--max-ranks", type=int, default=2)
     ap.add_argument("--max-threads", type=int, default=2)
     ap.add_argument("--sphinxsys-case", action="store_true", help="also time the bar collapse run quoted for SPHinXsys (minutes)")
+    ap.add_argument("--refine", action="store_true", help="also a refined case (the 2D aluminium collapse with the right half of the block split at the start) beside the uniform coarse and fine ones, 1 and 2 threads and ranks")
     ap.add_argument("--fos", action="store_true", help="also time a factor of safety: the 2D ACADS slope at H/20, bisection to 1%%, 1 and 2 threads (minutes)")
     a = ap.parse_args()
     work = tempfile.mkdtemp(prefix="gsph_bench_")
@@ -92,6 +93,23 @@ def main():
         s = run(a.gsph, "bar_collapse_sphinxsys2d.yaml", ["-sph_end_time", "0.8"], 1, a.max_threads, work)
         line("bar collapse (E 5.84 MPa, phi 21.9), %d threads" % a.max_threads, s)
         print("  wall time %.1f s for t = 0.8 s" % s["performance"]["wall_time"])
+    if a.refine:
+        # dynamic refinement (issue 10): the bars at dp, the same with the block's right half split
+        # into dp/2 daughters at the first step (-bars_refine region), and the bars at dp/2
+        dp = 0.002 if q else 0.001
+        steps = "40" if q else "100"
+        rcases = [("bars uniform dp", ["-sph_dp", str(dp)]),
+                  ("bars refined half", ["-sph_dp", str(dp), "-bars_refine", "region", "-bars_refine_box", "0.1,-1,1,1"]),
+                  ("bars uniform dp/2", ["-sph_dp", str(dp / 2)])]
+        print("dynamic refinement: the 2D aluminium collapse, %s steps, dp = %g m (refined: the right half of the block at dp/2)" % (steps, dp))
+        for name, args in rcases:
+            args = args + ["-sph_max_steps", steps]
+            s1 = run(a.gsph, "aluminium_bars2d.yaml", args, 1, 1, work)
+            base = line("%s, 1 rank x 1 thread" % name, s1)
+            if a.max_threads >= 2:
+                line("%s, 1 rank x 2 threads" % name, run(a.gsph, "aluminium_bars2d.yaml", args, 1, 2, work), base, 2)
+            if a.max_ranks >= 2:
+                line("%s, 2 ranks x 1 thread" % name, run(a.gsph, "aluminium_bars2d.yaml", args, 2, 1, work), base, 2)
     if a.fos:
         # time to a factor of safety (issue 11): examples/acads_slope2d.yaml, 2680 particles, trials of 8 s
         # under kinetic damping, bracket 0.8..1.3 bisected to 1% (8 trials), no output, no final run

@@ -264,6 +264,30 @@ def cases(A, d, ck, case):
     ]:
         add(args, want)
 
+    # -- dynamic refinement ------------------------------------------------------------------------
+    ar = a + ["-bars_refine", "strain", "-bars_refine_threshold", "1e-4"]
+    for args, want in [
+        (ar + ["-sph_refine_epsilon", "1.2"], "-sph_refine_epsilon 1.2 is outside (0, 1)"),
+        (ar + ["-sph_refine_epsilon", "0"], "-sph_refine_epsilon 0. is outside (0, 1)"),
+        (ar + ["-sph_refine_alpha", "-0.5"], "-sph_refine_alpha -0.5 is outside (0, 1)"),
+        (ar + ["-sph_refine_alpha", "1"], "-sph_refine_alpha 1. is outside (0, 1)"),
+        (a + ["-bars_refine", "strain", "-bars_refine_threshold", "-1"], "-bars_refine_threshold -1. must be >= 0"),
+        (a + ["-bars_refine", "strain"], "-bars_refine strain needs -bars_refine_threshold"),
+        (a + ["-bars_refine", "stress"], "-bars_refine"),
+        (ar + ["-sph_refine_pattern", "triangle"], "-sph_refine_pattern triangle: not a refinement pattern in 2D (lattice, hexagonal)"),
+        (ar + ["-sph_refine_pattern", "lattice_centre"], "-sph_refine_pattern lattice_centre: not a refinement pattern in 2D"),
+        (ar + ["-bars_refine_max_level", "-1"], "-bars_refine_max_level -1 is outside [0, 16]"),
+        (ar + ["-bars_refine_min_spacing", "0.02"], "-bars_refine_min_spacing 0.02 m is outside [0, dp = 0.01 m]"),
+        (ar + ["-sph_refine_interval", "0"], "-sph_refine_interval 0 must be >= 1"),
+        (a + ["-bars_refine", "region"], "-bars_refine region needs -bars_refine_box or -bars_refine_shape"),
+        (a + ["-bars_refine", "region", "-bars_refine_box", "0,0,0.1"], "-bars_refine_box has 3 values, it takes 4"),
+        (a + ["-bars_refine", "region", "-bars_refine_box", "0.2,0,0.1,0.1"], "-bars_refine_box: the lower corner's x = 0.2 is not below the upper's 0.1"),
+        (a + ["-bars_refine", "region", "-bars_refine_shape", "nothing"], "-bars_refine_shape nothing is not a shape of -sph_shapes"),
+        (a + ["-bars_refine", "plastic_strain", "-bars_refine_threshold", "0.1", "-bars_material", "elastic", "-sph_options_strict", "0"], "-bars_refine plastic_strain, but its material elastic has no plastic strain"),
+        (c + ["-water_refine", "strain", "-water_refine_threshold", "0.1"], "-water_refine strain is for solids"),
+    ]:
+        add(args, want)
+
     # -- case files ---------------------------------------------------------------------------------
     with open(os.path.join(A.examples, "dambreak2d.yaml")) as fp:
         dam = fp.read()
