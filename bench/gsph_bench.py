@@ -3,6 +3,7 @@
 never fails on time.
 
   bench/gsph_bench.py [--gsph build/gsph] [--quick] [--max-ranks 2] [--max-threads 2] [--sphinxsys-case] [--fos]
+  bench/gsph_bench.py --neighbours [--baseline OTHER_GSPH [--runs 3]]
 
 Cases (examples/ with overrides): the 2D dam break at ~1e5 particles and the 3D dam break at
 ~2e5, the 2D aluminium-bar collapse at ~1e5 and the 3D soil collapse at ~2e5, a fixed number of
@@ -14,10 +15,22 @@ order keeps the neighbour data local). Figures per run:
                      i <- j counted once per step with the default velocity Verlet, whose kick
                      and drift loops together make one interaction; once per stage with RK)
   bytes/particle     peak resident memory (all ranks) / N
+
+--neighbours: the neighbour search alone, on the three blocks of bench/cases/refined_blocks{2,3}d.yaml
+(spacing dp, dp/2, dp/4: two levels of refinement) and on the same blocks with one spacing, each
+with one cell grid of the largest h (-sph_neighbour_classes false, the search before classes) and
+with one grid per class of h; one thread, one list build each (the blocks are at rest). Figures:
+  candidates/pair    particles in the scanned cells per listed pair inside the support r < kappa h_ij
+  listed/pair        list entries (support + skin) per pair inside the support
+  build              the SPHNeighbours event (-log_view) per build
+With --baseline, also the 2D dam break to t = 0.1 s, --runs (3) runs of each binary interleaved, medians of
+the SPHNeighbours event and of the wall time (the uniform path must not get slower).
 """
 import argparse
 import json
 import os
+import re
+import statistics
 import subprocess
 import sys
 import tempfile
@@ -53,6 +66,57 @@ def line(name, s, base=None, cores=1):
     return perf["particle_steps_per_second"]
 
 
+def neighbour_run(gsph, case, args, work, info=True):
+    """One run with -log_view and (info) -info on the solver's class: the particle count, the first
+    build's statistics (classes, candidates, listed, inside the support; None without info), the
+    SPHNeighbours event (count, seconds) and the wall time."""
+    summ = os.path.join(work, "n.json")
+    cmd = [gsph, "-options_file_yaml", case, "-sph_output_interval", "0", "-sph_monitor", "0", "-sph_output_dir", work,
+           "-sph_summary", summ, "-log_view"] + (["-info", ":sph"] if info else []) + args
+    t0 = time.time()
+    p = subprocess.run(cmd, env=dict(os.environ, OMP_NUM_THREADS="1", OMP_PROC_BIND="false"), capture_output=True, text=True)
+    wall = time.time() - t0
+    if p.returncode:
+        sys.exit("benchmark run failed: %s\n%s" % (" ".join(cmd), p.stderr[-2000:]))
+    stats, event = None, None
+    for ln in p.stdout.splitlines():
+        m = re.search(r"neighbour lists: (\d+) class(?:es)? of h, (\d+) candidates, (\d+) listed, (\d+) inside the support", ln)
+        if m and stats is None:
+            stats = [int(g) for g in m.groups()]
+        if ln.startswith("SPHNeighbours "):
+            f = ln.split()
+            event = (int(f[1]), float(f[3]))
+    with open(summ) as fp:
+        n = json.load(fp)["particles"]
+    return n, stats, event, wall
+
+
+def neighbours(a, work):
+    print("Neighbour search, 1 thread, one build of the lists (blocks at rest); before = one grid of the largest h")
+    for dim in (2, 3):
+        case = os.path.join(HERE, "cases", "refined_blocks%dd.yaml" % dim)
+        dp = 0.01 if dim == 2 else 0.02
+        for label, args in (("one h (dp/2)", ["-coarse_dp", repr(dp / 2), "-medium_dp", repr(dp / 2), "-fine_dp", repr(dp / 2)]),
+                            ("dp, dp/2, dp/4", [])):
+            for mode in ("false", "true"):
+                n, (nc, cand, listed, inside), ev, _ = neighbour_run(a.gsph, case, args + ["-sph_max_steps", "1", "-sph_neighbour_classes", mode], work)
+                print("%dD %-15s %-6s N %6d  classes %d  candidates/pair %7.2f  listed/pair %5.2f  build %8.1f ms" % (
+                    dim, label, "before" if mode == "false" else "after", n, nc, cand / inside, listed / inside, 1e3 * ev[1] / ev[0]))
+                sys.stdout.flush()
+    if a.baseline:
+        print("2D dam break to t = 0.1 s (uniform h), 1 thread, %d interleaved runs each, medians:" % a.runs)
+        res = {}
+        for _ in range(a.runs):
+            for name, exe in (("baseline", a.baseline), ("this", a.gsph)):
+                _, _, ev, wall = neighbour_run(exe, os.path.join(ROOT, "examples", "dambreak2d.yaml"), ["-sph_end_time", "0.1"], work, info=False)
+                res.setdefault(name, []).append((ev[1], wall, ev[0]))
+        for name, v in res.items():
+            print("  %-8s SPHNeighbours %.3f s (%d builds)  wall %.2f s" % (name, statistics.median(x[0] for x in v), v[0][2], statistics.median(x[1] for x in v)))
+        b, t = res["baseline"], res["this"]
+        print("  ratio this/baseline: SPHNeighbours %.3f, wall %.3f" % (statistics.median(x[0] for x in t) / statistics.median(x[0] for x in b),
+                                                                    statistics.median(x[1] for x in t) / statistics.median(x[1] for x in b)))
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--gsph", default=os.path.join(ROOT, "build", "gsph"))
@@ -61,8 +125,14 @@ def main():
     ap.add_argument("--max-threads", type=int, default=2)
     ap.add_argument("--sphinxsys-case", action="store_true", help="also time the bar collapse run quoted for SPHinXsys (minutes)")
     ap.add_argument("--fos", action="store_true", help="also time a factor of safety: the 2D ACADS slope at H/20, bisection to 1%%, 1 and 2 threads (minutes)")
+    ap.add_argument("--neighbours", action="store_true", help="only the neighbour search: candidates per pair and build time, one h and refined blocks, 2D and 3D")
+    ap.add_argument("--baseline", help="with --neighbours: another gsph binary to time the uniform 2D dam break against")
+    ap.add_argument("--runs", type=int, default=3, help="with --baseline: runs of each binary")
     a = ap.parse_args()
     work = tempfile.mkdtemp(prefix="gsph_bench_")
+    if a.neighbours:
+        neighbours(a, work)
+        return
     q = a.quick
     cases = [
         ("2D dam break", "dambreak2d.yaml", ["-sph_dp", "0.0014" if q else "0.00068", "-sph_max_steps", "40" if q else "100"]),

@@ -1,25 +1,110 @@
 /*
-   Neighbour lists: a counting-sort cell-linked list over owned + ghost particles (cells of the
-   global grid, >= support + skin), then a Verlet list per owned particle holding every particle
-   within kappa h_ij + skin. Built once per step, it stays valid for all RK stages of the step
+   Neighbour lists: a Verlet list per owned particle holding every owned or ghost particle within
+   r_ij < kappa h_ij + skin (h_ij = (h_i + h_j)/2, skin = -sph_skin kappa h_max), found through
+   counting-sort cell lists. Built once per step, it stays valid for all RK stages of the step
    because no particle moves more than half the skin in a step (the time step enforces it).
    Two passes (count, fill) so the OpenMP threads write disjoint parts with no atomics. A wall
    particle only needs its fluid neighbours (for the pressure extrapolation), so wall-wall pairs
    are left out: walls are most of the particles of a small tank in 3D.
+
+   One smoothing length (every case without refinement): the cells are those of the global grid
+   (size kappa h_max + skin, src/partition/partition.cpp) and each particle scans its 3^d cells.
+
+   Mixed smoothing lengths (refinement, h_d = alpha h over several levels): on the grid of the
+   largest h a particle of h_max/2 or h_max/4 scans 4x or 16x (2D), 8x or 64x (3D) too many
+   candidates. So the local particles (owned + ghost) are put into classes of h, greedily from the
+   top: class 0 holds h in (h_0/r, h_0] with h_0 the largest h, class k+1 starts at the largest h
+   left, r = 1.5 (one level of alpha = 1/2 is then one class), at most 8 classes (the last takes
+   every smaller h). Class k has a grid of its own over its particles' bounding box, with cells of
+   s_k = kappa h_k + skin. Particle i scans, in every class k, the cells within
+   R_ik = kappa (h_i + h_k)/2 + skin of x_i, the largest list radius of a pair with that class:
+   at most 3^d cells of its own class, a wider block of smaller cells of a finer class, fewer
+   larger cells of a coarser one. A row of cells (along x, contiguous in the counting sort) at
+   distance d from x_i is cut to the part within sqrt(R_ik^2 - d^2) of x_i along x: the sphere
+   rather than its bounding box. The lists hold the pairs the single grid finds (the same test on
+   the same values), class after class. A class whose grid would have more than 8 cells per
+   particle (a few particles far apart) gets larger cells: more candidates, bounded memory.
+   One class takes the single grid's code, so cases with one h keep their lists in their order,
+   and so their results, bit for bit; -sph_neighbour_classes false forces it for any case.
+
+   The build counts its candidates (the particles of the scanned cells, sph->nbr_candidates). With
+   -info it also counts the listed pairs inside the support r_ij < kappa h_ij (one more pass over
+   the lists) and prints candidates per pair, the search's overhead (doc/performance.md).
 */
 #include "../sph/sphimpl.h"
+#include <algorithm>
 
-PetscErrorCode SPHNeighboursBuild_Private(SPH sph)
+#define SPH_NBR_CLASS_RATIO 1.5
+#define SPH_NBR_MAX_CLASSES 8
+#define SPH_NBR_CELLS_PER_PARTICLE 8
+
+/* The pair test of both searches: candidates jb..je (positions in the counting sort idx) for owned
+   particle i at xi; cnt listed so far. Pass 0 counts the listed neighbours, pass 1 also writes them
+   to out. Arguments by value: the compiler keeps them in registers across the loop (through a
+   struct or a reference it reloads them after every store to out). */
+static inline PetscInt ScanCandidates(PetscInt pass, PetscInt i, const PetscReal *xi, PetscBool wi, PetscInt jb, PetscInt je, PetscInt cnt, PetscInt *out, const PetscInt *idx, const PetscReal *X, const PetscReal *H, const PetscInt *B, const SPHBodyParams *bp, PetscInt dim, PetscInt bs, PetscReal kappa, PetscReal skin)
+{
+  for (PetscInt jj = jb; jj < je; jj++) {
+    const PetscInt j = idx[jj];
+    if (j == i || (wi && bp[B[j]].kind == SPH_BODY_WALL)) continue;
+    const PetscReal *xj = X + (size_t)j * bs;
+    PetscReal        r2 = 0;
+    for (PetscInt d = 0; d < dim; d++) {
+      const PetscReal dx = xi[d] - xj[d];
+      r2 += dx * dx;
+    }
+    const PetscReal rs = 0.5 * kappa * (H[i] + H[j]) + skin;
+    if (r2 < rs * rs) {
+      if (pass) out[cnt] = j;
+      cnt++;
+    }
+  }
+  return cnt;
+}
+
+namespace {
+/* A smoothing-length class and its local cell grid. */
+struct HClass {
+  PetscReal  h, hlo;     /* the class holds h in (hlo, h], hlo = h/r; h is its largest */
+  PetscReal  cs, ics;    /* cell size and its inverse */
+  PetscReal  lo[3], hi[3]; /* bounding box of the class's particles; lo is the grid origin */
+  PetscInt   ext[3];     /* cells per direction */
+  PetscInt64 base;       /* first cell of the class in the combined cell numbering */
+  PetscInt   n;          /* particles */
+};
+} // namespace
+
+/* Counting sort of particles 0..nt-1 by cell[p] in [0, ncell): off (ncell+1 offsets) and idx. Within
+   a cell the particles stay in index order. */
+static void CellSort(PetscInt nt, PetscInt64 ncell, const PetscInt *cell, std::vector<PetscInt> &off, std::vector<PetscInt> &idx)
+{
+  off.assign(ncell + 1, 0);
+  idx.resize(nt);
+  for (PetscInt p = 0; p < nt; p++) off[cell[p] + 1]++;
+  for (PetscInt64 c = 0; c < ncell; c++) off[c + 1] += off[c];
+  std::vector<PetscInt> fill(off.begin(), off.end() - 1);
+  for (PetscInt p = 0; p < nt; p++) idx[fill[cell[p]]++] = p;
+}
+
+/* The lists from the count of pass 0: prefix sum, room for pass 1. */
+static void ListsAllocate(PetscInt n, std::vector<PetscInt> &noff, std::vector<PetscInt> &nidx)
+{
+  for (PetscInt i = 0; i < n; i++) noff[i + 1] += noff[i];
+  nidx.resize(noff[n]);
+}
+
+/* One grid, the global one (cells >= kappa h_max + skin): 3^d cells per particle. */
+static PetscErrorCode BuildSingleGrid(SPH sph, PetscInt64 *ncand)
 {
   const PetscInt      dim = sph->dim, bs = sph->bs, n = sph->nown, nt = sph->nown + sph->nghost;
   const SPHPartition *P   = &sph->part;
-  const PetscReal     ics[3] = {1.0 / P->csd[0], 1.0 / P->csd[1], 1.0 / P->csd[2]}, kappa = sph->kernel.kappa, skin = sph->skin * kappa * sph->hmax;
-  const PetscReal    *X = sph->X.data(), *H = sph->H.data();
+  const PetscReal     ics[3] = {1.0 / P->csd[0], 1.0 / P->csd[1], 1.0 / P->csd[2]};
+  const PetscReal    *X = sph->X.data(), *H = sph->H.data(), kappa = sph->kernel.kappa, skin = sph->skin * kappa * sph->hmax;
   const PetscInt     *B = sph->B.data();
   PetscInt            cmin[3] = {0, 0, 0}, cmax[3] = {0, 0, 0}, ext[3] = {1, 1, 1};
+  PetscInt64          cand = 0;
 
   PetscFunctionBegin;
-  PetscCall(PetscLogEventBegin(SPH_Neighbours, 0, 0, 0, 0));
   /* global cell coordinates of every particle, and the bounding box of cells in use */
   std::vector<PetscInt> &cell = sph->tmpi;
   cell.resize((size_t)nt * 3);
@@ -42,16 +127,10 @@ PetscErrorCode SPHNeighboursBuild_Private(SPH sph)
   PetscCheck(ncell < PETSC_MAX_INT, PETSC_COMM_SELF, PETSC_ERR_SUP, "Local cell box of %" PetscInt64_FMT " cells is too large", ncell);
   auto lcell = [&](PetscInt cx, PetscInt cy, PetscInt cz) { return (cx - cmin[0]) + ext[0] * ((cy - cmin[1]) + ext[1] * (cz - cmin[2])); };
 
-  /* counting sort of particles by local cell */
+  /* counting sort of particles by local cell (the cell triples are compacted in place) */
+  for (PetscInt p = 0; p < nt; p++) cell[p] = lcell(cell[3 * p], cell[3 * p + 1], dim == 3 ? cell[3 * p + 2] : 0);
   std::vector<PetscInt> &off = sph->cell_off, &idx = sph->cell_idx;
-  off.assign(ncell + 1, 0);
-  idx.resize(nt);
-  for (PetscInt p = 0; p < nt; p++) off[lcell(cell[3 * p], cell[3 * p + 1], dim == 3 ? cell[3 * p + 2] : 0) + 1]++;
-  for (PetscInt64 c = 0; c < ncell; c++) off[c + 1] += off[c];
-  {
-    std::vector<PetscInt> fill(off.begin(), off.end() - 1);
-    for (PetscInt p = 0; p < nt; p++) idx[fill[lcell(cell[3 * p], cell[3 * p + 1], dim == 3 ? cell[3 * p + 2] : 0)]++] = p;
-  }
+  CellSort(nt, ncell, cell.data(), off, idx);
 
   /* Verlet lists of owned particles: count, prefix sum, fill */
   std::vector<PetscInt> &noff = sph->nbr_off, &nidx = sph->nbr_idx;
@@ -59,13 +138,15 @@ PetscErrorCode SPHNeighboursBuild_Private(SPH sph)
   noff[0]         = 0;
   const PetscInt kz = dim == 3 ? 1 : 0;
   for (PetscInt pass = 0; pass < 2; pass++) {
-#pragma omp parallel for schedule(dynamic, 256)
+#pragma omp parallel for schedule(dynamic, 256) reduction(+ : cand)
     for (PetscInt i = 0; i < n; i++) {
       const PetscReal *xi = X + (size_t)i * bs;
       const PetscBool  wi = (PetscBool)(sph->bparams[B[i]].kind == SPH_BODY_WALL);
-      const PetscInt   ci[3] = {cell[3 * i], cell[3 * i + 1], dim == 3 ? cell[3 * i + 2] : 0};
+      PetscInt         ci[3];
+      for (PetscInt d = 0; d < 3; d++) ci[d] = d < dim ? (PetscInt)PetscFloorReal((xi[d] - P->lo[d]) * ics[d]) : 0;
+      for (PetscInt d = 0; d < dim; d++) ci[d] = ci[d] < 0 ? 0 : (ci[d] >= P->nc[d] ? P->nc[d] - 1 : ci[d]);
       /* nidx.data() + offset, not &nidx[offset]: the lists may be empty (nidx.data() may be null) */
-      PetscInt         cnt = 0, *out = pass ? nidx.data() + noff[i] : NULL;
+      PetscInt cnt = 0, *out = pass ? nidx.data() + noff[i] : NULL;
       for (PetscInt dz = -kz; dz <= kz; dz++) {
         const PetscInt cz = ci[2] + dz;
         if (dim == 3 && (cz < cmin[2] || cz > cmax[2])) continue;
@@ -75,30 +156,212 @@ PetscErrorCode SPHNeighboursBuild_Private(SPH sph)
           const PetscInt cx0 = PetscMax(ci[0] - 1, cmin[0]), cx1 = PetscMin(ci[0] + 1, cmax[0]);
           /* cells cx0..cx1 of one row are contiguous in the counting sort */
           const PetscInt jb = off[lcell(cx0, cy, cz)], je = off[lcell(cx1, cy, cz) + 1];
-          for (PetscInt jj = jb; jj < je; jj++) {
-            const PetscInt j = idx[jj];
-            if (j == i || (wi && sph->bparams[B[j]].kind == SPH_BODY_WALL)) continue;
-            const PetscReal *xj = X + (size_t)j * bs;
-            PetscReal        r2 = 0;
-            for (PetscInt d = 0; d < dim; d++) {
-              const PetscReal dx = xi[d] - xj[d];
-              r2 += dx * dx;
-            }
-            const PetscReal rs = 0.5 * kappa * (H[i] + H[j]) + skin;
-            if (r2 < rs * rs) {
-              if (pass) out[cnt] = j;
-              cnt++;
-            }
+          if (!pass) cand += je - jb;
+          cnt = ScanCandidates(pass, i, xi, wi, jb, je, cnt, out, idx.data(), X, H, B, sph->bparams, dim, bs, kappa, skin);
+        }
+      }
+      if (!pass) noff[i + 1] = cnt;
+    }
+    if (!pass) ListsAllocate(n, noff, nidx);
+  }
+  *ncand = cand;
+  PetscFunctionReturn(0);
+}
+
+/* The classes of h over owned + ghost particles (file header); *nc = 1: a single class. */
+static void HClassesFind(SPH sph, HClass cls[], PetscInt *nc)
+{
+  const PetscInt   nt = sph->nown + sph->nghost;
+  const PetscReal *H  = sph->H.data();
+  PetscReal        hmax = 0, hmin = PETSC_MAX_REAL;
+
+#pragma omp parallel for schedule(static) reduction(max : hmax) reduction(min : hmin)
+  for (PetscInt p = 0; p < nt; p++) {
+    hmax = PetscMax(hmax, H[p]);
+    hmin = PetscMin(hmin, H[p]);
+  }
+  cls[0].h = hmax;
+  *nc      = 1;
+  if (!sph->nbr_classes || nt == 0 || hmin > hmax / SPH_NBR_CLASS_RATIO) return;
+  while (*nc < SPH_NBR_MAX_CLASSES) {
+    const PetscReal below = cls[*nc - 1].h / SPH_NBR_CLASS_RATIO;
+    PetscReal       h     = 0;
+#pragma omp parallel for schedule(static) reduction(max : h)
+    for (PetscInt p = 0; p < nt; p++)
+      if (H[p] <= below) h = PetscMax(h, H[p]);
+    if (h == 0) break;
+    cls[(*nc)++].h = h;
+  }
+  for (PetscInt k = 0; k < *nc; k++) cls[k].hlo = cls[k].h / SPH_NBR_CLASS_RATIO;
+}
+
+/* The class of smoothing length h: the first whose range (h_k/r, h_k] holds it, else the last. */
+static inline PetscInt HClassOf(const HClass cls[], PetscInt nc, PetscReal h)
+{
+  PetscInt k = 0;
+  while (k < nc - 1 && !(h > cls[k].hlo)) k++;
+  return k;
+}
+
+static inline PetscInt CellIndex(PetscReal x, PetscReal lo, PetscReal ics, PetscInt ext)
+{
+  const PetscInt c = (PetscInt)PetscFloorReal((x - lo) * ics);
+  return c < 0 ? 0 : (c >= ext ? ext - 1 : c);
+}
+
+/* Distance along one direction from x to the cell layer [lo + c cs, lo + (c+1) cs], less tol. */
+static inline PetscReal LayerDistance(PetscReal x, PetscReal lo, PetscReal cs, PetscInt c, PetscReal tol)
+{
+  const PetscReal a = lo + c * cs, b = a + cs, d = x < a ? a - x : (x > b ? x - b : 0);
+  return PetscMax(d - tol, 0);
+}
+
+/* One local grid per class of h (file header). */
+static PetscErrorCode BuildClasses(SPH sph, HClass cls[], PetscInt nc, PetscInt64 *ncand)
+{
+  const PetscInt   dim = sph->dim, bs = sph->bs, n = sph->nown, nt = sph->nown + sph->nghost;
+  const PetscReal *X = sph->X.data(), *H = sph->H.data(), kappa = sph->kernel.kappa, skin = sph->skin * kappa * sph->hmax;
+  const PetscInt  *B = sph->B.data();
+  PetscReal        xabs = 0;
+  PetscInt64       cand = 0, ncell = 0;
+
+  PetscFunctionBegin;
+  /* each particle's class, and each class's bounding box */
+  std::vector<PetscInt> &cell = sph->tmpi;
+  cell.resize(nt);
+  for (PetscInt k = 0; k < nc; k++) {
+    cls[k].n = 0;
+    for (PetscInt d = 0; d < 3; d++) {
+      cls[k].lo[d]  = d < dim ? PETSC_MAX_REAL : 0;
+      cls[k].hi[d]  = d < dim ? -PETSC_MAX_REAL : 0;
+      cls[k].ext[d] = 1;
+    }
+  }
+  for (PetscInt p = 0; p < nt; p++) {
+    const PetscInt k = HClassOf(cls, nc, H[p]);
+    cell[p]          = k;
+    cls[k].n++;
+    for (PetscInt d = 0; d < dim; d++) {
+      const PetscReal x = X[(size_t)p * bs + d];
+      cls[k].lo[d]      = PetscMin(cls[k].lo[d], x);
+      cls[k].hi[d]      = PetscMax(cls[k].hi[d], x);
+      xabs              = PetscMax(xabs, PetscAbsReal(x));
+    }
+  }
+  /* the grids: cells of kappa h_k + skin, larger where that would give a sparse class too many */
+  for (PetscInt k = 0; k < nc; k++) {
+    HClass          *c     = &cls[k];
+    const PetscInt64 limit = SPH_NBR_CELLS_PER_PARTICLE * (PetscInt64)c->n + 64;
+    c->cs                  = kappa * c->h + skin;
+    for (;;) {
+      PetscReal cells = 1;
+      for (PetscInt d = 0; d < dim; d++) cells *= c->n ? PetscFloorReal((c->hi[d] - c->lo[d]) / c->cs) + 1 : 1;
+      if (cells <= (PetscReal)limit) break;
+      c->cs *= 1.05 * PetscPowReal(cells / (PetscReal)limit, 1.0 / dim);
+    }
+    for (PetscInt d = 0; d < dim; d++) c->ext[d] = c->n ? (PetscInt)PetscFloorReal((c->hi[d] - c->lo[d]) / c->cs) + 1 : 1;
+    c->ics  = 1.0 / c->cs;
+    c->base = ncell;
+    ncell += (PetscInt64)c->ext[0] * c->ext[1] * c->ext[2];
+  }
+  PetscCheck(ncell < PETSC_MAX_INT, PETSC_COMM_SELF, PETSC_ERR_SUP, "Local cell grids of %" PetscInt64_FMT " cells are too large", ncell);
+  for (PetscInt p = 0; p < nt; p++) {
+    const HClass *c = &cls[cell[p]];
+    PetscInt      ix[3] = {0, 0, 0};
+    for (PetscInt d = 0; d < dim; d++) ix[d] = CellIndex(X[(size_t)p * bs + d], c->lo[d], c->ics, c->ext[d]);
+    cell[p] = (PetscInt)(c->base + ix[0] + c->ext[0] * (ix[1] + (PetscInt64)c->ext[1] * ix[2]));
+  }
+  std::vector<PetscInt> &off = sph->cell_off, &idx = sph->cell_idx;
+  CellSort(nt, ncell, cell.data(), off, idx);
+
+  /* Round-off margin of the cell ranges: positions and cell bounds carry errors of a few ulps of
+     the largest coordinate, far below any cell. */
+  const PetscReal tol = 64 * PETSC_MACHINE_EPSILON * (xabs + cls[0].cs);
+  std::vector<PetscInt> &noff = sph->nbr_off, &nidx = sph->nbr_idx;
+  noff.resize(n + 1);
+  noff[0] = 0;
+  for (PetscInt pass = 0; pass < 2; pass++) {
+#pragma omp parallel for schedule(dynamic, 256) reduction(+ : cand)
+    for (PetscInt i = 0; i < n; i++) {
+      const PetscReal *xi = X + (size_t)i * bs;
+      const PetscBool  wi = (PetscBool)(sph->bparams[B[i]].kind == SPH_BODY_WALL);
+      PetscInt         cnt = 0, *out = pass ? nidx.data() + noff[i] : NULL;
+      for (PetscInt k = 0; k < nc; k++) {
+        const HClass   *c = &cls[k];
+        const PetscReal R = 0.5 * kappa * (H[i] + c->h) + skin + tol;
+        PetscInt        c0[3] = {0, 0, 0}, c1[3] = {0, 0, 0};
+        PetscBool       reach = (PetscBool)(c->n > 0);
+        for (PetscInt d = 0; d < dim && reach; d++) {
+          reach = (PetscBool)(xi[d] + R >= c->lo[d] && xi[d] - R <= c->hi[d]); /* the class's box is within reach */
+          c0[d] = CellIndex(xi[d] - R, c->lo[d], c->ics, c->ext[d]);
+          c1[d] = CellIndex(xi[d] + R, c->lo[d], c->ics, c->ext[d]);
+        }
+        if (!reach) continue;
+        for (PetscInt cz = c0[2]; cz <= c1[2]; cz++) {
+          const PetscReal dz  = dim == 3 ? LayerDistance(xi[2], c->lo[2], c->cs, cz, tol) : 0;
+          const PetscReal rz2 = R * R - dz * dz;
+          if (rz2 <= 0) continue;
+          for (PetscInt cy = c0[1]; cy <= c1[1]; cy++) {
+            const PetscReal dy  = LayerDistance(xi[1], c->lo[1], c->cs, cy, tol);
+            const PetscReal rx2 = rz2 - dy * dy;
+            if (rx2 <= 0) continue;
+            /* the part of the row the sphere reaches: contiguous in the counting sort */
+            const PetscReal rx  = PetscSqrtReal(rx2) + tol;
+            const PetscInt  cx0 = CellIndex(xi[0] - rx, c->lo[0], c->ics, c->ext[0]), cx1 = CellIndex(xi[0] + rx, c->lo[0], c->ics, c->ext[0]);
+            const PetscInt64 row = c->base + c->ext[0] * (cy + (PetscInt64)c->ext[1] * cz);
+            const PetscInt   jb = off[row + cx0], je = off[row + cx1 + 1];
+            if (!pass) cand += je - jb;
+            cnt = ScanCandidates(pass, i, xi, wi, jb, je, cnt, out, idx.data(), X, H, B, sph->bparams, dim, bs, kappa, skin);
           }
         }
       }
       if (!pass) noff[i + 1] = cnt;
     }
-    if (!pass) {
-      for (PetscInt i = 0; i < n; i++) noff[i + 1] += noff[i];
-      nidx.resize(noff[n]);
-    }
+    if (!pass) ListsAllocate(n, noff, nidx);
   }
+  *ncand = cand;
+  PetscFunctionReturn(0);
+}
+
+/* The listed pairs inside the support r_ij < kappa h_ij (a pass over the lists, for the statistics). */
+static PetscInt64 ListedInside(SPH sph)
+{
+  const PetscInt   dim = sph->dim, bs = sph->bs, n = sph->nown;
+  const PetscReal *X = sph->X.data(), *H = sph->H.data(), kappa = sph->kernel.kappa;
+  const PetscInt  *off = sph->nbr_off.data(), *nb = sph->nbr_idx.data();
+  PetscInt64       inside = 0;
+
+#pragma omp parallel for schedule(dynamic, 256) reduction(+ : inside)
+  for (PetscInt i = 0; i < n; i++)
+    for (PetscInt k = off[i]; k < off[i + 1]; k++) {
+      const PetscInt  j   = nb[k];
+      const PetscReal rin = 0.5 * kappa * (H[i] + H[j]);
+      PetscReal       r2  = 0;
+      for (PetscInt d = 0; d < dim; d++) r2 += (X[(size_t)i * bs + d] - X[(size_t)j * bs + d]) * (X[(size_t)i * bs + d] - X[(size_t)j * bs + d]);
+      inside += r2 < rin * rin;
+    }
+  return inside;
+}
+
+PetscErrorCode SPHNeighboursBuild_Private(SPH sph)
+{
+  HClass     cls[SPH_NBR_MAX_CLASSES];
+  PetscInt   nc;
+  PetscInt64 cand = 0;
+  PetscBool  info;
+
+  PetscFunctionBegin;
+  PetscCall(PetscLogEventBegin(SPH_Neighbours, 0, 0, 0, 0));
+  HClassesFind(sph, cls, &nc);
+  if (nc == 1) PetscCall(BuildSingleGrid(sph, &cand));
+  else PetscCall(BuildClasses(sph, cls, nc, &cand));
+  sph->nbr_nclass     = nc;
+  sph->nbr_candidates = cand;
   PetscCall(PetscLogEventEnd(SPH_Neighbours, 0, 0, 0, 0));
+  PetscCall(PetscInfoEnabled(SPH_CLASSID, &info));
+  if (info) {
+    const PetscInt64 inside = ListedInside(sph);
+    PetscCall(PetscInfo(sph, "neighbour lists: %" PetscInt_FMT " class%s of h, %" PetscInt64_FMT " candidates, %" PetscInt64_FMT " listed, %" PetscInt64_FMT " inside the support: %.3f candidates per pair\n", nc, nc > 1 ? "es" : "", cand, (PetscInt64)sph->nbr_off[sph->nown], inside, inside ? (double)cand / (double)inside : 0.0));
+  }
   PetscFunctionReturn(0);
 }

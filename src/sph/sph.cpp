@@ -88,6 +88,7 @@ PetscErrorCode SPHCreate(MPI_Comm comm, SPH *out)
   sph->av_beta             = 0.0;
   sph->delta               = 0.1;
   sph->skin                = 0.1;
+  sph->nbr_classes         = PETSC_TRUE;
   sph->end_time            = -1;
   sph->max_steps           = PETSC_MAX_INT;
   sph->sort_interval       = 25;
@@ -343,6 +344,7 @@ static PetscErrorCode SPHSetFromOptions_Read(SPH sph)
   PetscOptionsHeadBegin(PetscOptionsObject, "Parallel and neighbour search");
   PetscCall(PetscOptionsReal("-sph_skin", "Neighbour search margin as a fraction of the support radius [-]", "None", sph->skin, &sph->skin, NULL));
   PetscCheck(sph->skin > 0 && sph->skin <= 1, comm, PETSC_ERR_ARG_OUTOFRANGE, "-sph_skin %g is outside (0, 1]", (double)sph->skin);
+  PetscCall(PetscOptionsBool("-sph_neighbour_classes", "Neighbour search with one cell grid per class of smoothing length when h varies by 1.5x or more (refinement); false: one grid of the largest h for every particle", "None", sph->nbr_classes, &sph->nbr_classes, NULL));
   PetscCall(PetscOptionsInt("-sph_sort_interval", "Steps between re-sorts of the particles in Morton order", "None", sph->sort_interval, &sph->sort_interval, NULL));
   PetscCheck(sph->sort_interval >= 1, comm, PETSC_ERR_ARG_OUTOFRANGE, "-sph_sort_interval %" PetscInt_FMT " must be >= 1", sph->sort_interval);
   PetscCall(PetscOptionsReal("-sph_partition_rebalance_threshold", "Rebalance when max/mean particles per rank exceeds this [-]", "None", sph->rebalance_threshold, &sph->rebalance_threshold, NULL));

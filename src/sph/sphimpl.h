@@ -205,6 +205,9 @@ struct _p_SPH {
   std::vector<PetscInt>  nbr_off, nbr_idx; /* CSR neighbour lists of owned particles (indices into X) */
   std::vector<uint64_t>  keys; /* Morton keys of owned particles */
   std::vector<PetscInt>  cell_off, cell_idx, tmpi; /* cell list scratch */
+  PetscBool  nbr_classes;     /* -sph_neighbour_classes: one cell grid per class of h (partition/neighbours.cpp) */
+  PetscInt   nbr_nclass;      /* the last build: classes of h (1: the global grid) */
+  PetscInt64 nbr_candidates;  /* ... particles of the scanned cells */
   std::vector<PetscReal> fieldbuf; /* SPHGetParticleField buffer */
   PetscInt64 pairs;           /* pair interactions inside the support, accumulated over RHS calls */
   PetscInt64 rhs_calls;

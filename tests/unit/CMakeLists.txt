@@ -1,5 +1,6 @@
 # GSPH unit tests (GoogleTest). gsph_unit: kernels, EOS, geometry and solver tests on PETSC_COMM_SELF;
-# gsph_halo_mpi: halo and neighbour lists across ranks, run at 2 and 4 ranks.
+# gsph_halo_mpi: halo and neighbour lists across ranks, run at 2 and 4 ranks; gsph_neighbours: the
+# neighbour search with mixed smoothing lengths, at 1 and 2 ranks.
 # OpenMP is pinned to one thread: the runs share the machine's cores, and busy-waiting OpenMP
 # threads on an oversubscribed machine slow MPI runs down by orders of magnitude.
 find_package(GTest REQUIRED)
@@ -9,7 +10,9 @@ target_link_libraries(gsph_unit PRIVATE gsph_objects GTest::gtest) # the objects
 
 add_executable(gsph_halo_mpi main.cpp test_halo_mpi.cpp)
 target_link_libraries(gsph_halo_mpi PRIVATE gsph_objects GTest::gtest)
-foreach(t gsph_unit gsph_halo_mpi)
+add_executable(gsph_neighbours main.cpp test_neighbours.cpp)
+target_link_libraries(gsph_neighbours PRIVATE gsph_objects GTest::gtest)
+foreach(t gsph_unit gsph_halo_mpi gsph_neighbours)
   target_compile_options(${t} PRIVATE $<$<CXX_COMPILER_ID:GNU>:-Wall -Wextra -Wno-unknown-pragmas>)
 endforeach()
 
@@ -22,4 +25,8 @@ foreach(np 2 4)
   endif()
   add_test(NAME gsph_halo_mpi_${np} COMMAND ${GSPH_MPIEXEC} ${np} $<TARGET_FILE:gsph_halo_mpi>)
   set_tests_properties(gsph_halo_mpi_${np} PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1;${GSPH_SANITIZER_ENV}" PROCESSORS ${np} TIMEOUT 600)
+endforeach()
+foreach(np 1 2)
+  add_test(NAME gsph_neighbours_${np} COMMAND ${GSPH_MPIEXEC} ${np} $<TARGET_FILE:gsph_neighbours>)
+  set_tests_properties(gsph_neighbours_${np} PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1;${GSPH_SANITIZER_ENV}" PROCESSORS ${np} TIMEOUT 600)
 endforeach()
