@@ -11,6 +11,7 @@
 */
 #include <gtest/gtest.h>
 #include <gsphkernel.h>
+#include "testutil.h"
 #include <petscmath.h>
 #include <algorithm>
 #include <array>
@@ -194,34 +195,23 @@ TEST_P(KernelTest, ReferenceEvaluationMatchesInline)
 
 INSTANTIATE_TEST_SUITE_P(Kernels, KernelTest, ::testing::Values(KernelCase{"cubic", 2}, KernelCase{"cubic", 3}, KernelCase{"wendlandc2", 2}, KernelCase{"wendlandc2", 3}), CaseName);
 
-/* (e) Errors say what was wrong: capture the first message of the error. */
-std::string g_errmsg;
-PetscErrorCode CaptureError(MPI_Comm, int, const char *, const char *, PetscErrorCode n, PetscErrorType p, const char *mess, void *)
-{
-  if (p == PETSC_ERROR_INITIAL) g_errmsg = mess ? mess : "";
-  return n;
-}
-
+/* (e) Errors say what was wrong: the first message of the error (gsphtest::Try). */
 TEST(KernelRegistry, UnknownNameIsAnErrorNamingIt)
 {
-  SPHKernel k;
-  g_errmsg.clear();
-  PetscPushErrorHandler(CaptureError, NULL);
-  PetscErrorCode ierr = SPHKernelSetUp("gaussian_x", 2, &k);
-  PetscPopErrorHandler();
+  SPHKernel      k;
+  std::string    msg;
+  PetscErrorCode ierr = gsphtest::Try([&] { return SPHKernelSetUp("gaussian_x", 2, &k); }, &msg);
   EXPECT_EQ(ierr, PETSC_ERR_ARG_UNKNOWN_TYPE);
-  EXPECT_NE(g_errmsg.find("gaussian_x"), std::string::npos) << "message: " << g_errmsg;
+  EXPECT_NE(msg.find("gaussian_x"), std::string::npos) << "message: " << msg;
 }
 
 TEST(KernelRegistry, UnsupportedDimensionIsAnError)
 {
-  SPHKernel k;
-  g_errmsg.clear();
-  PetscPushErrorHandler(CaptureError, NULL);
-  PetscErrorCode ierr = SPHKernelSetUp("wendlandc2", 1, &k);
-  PetscPopErrorHandler();
+  SPHKernel      k;
+  std::string    msg;
+  PetscErrorCode ierr = gsphtest::Try([&] { return SPHKernelSetUp("wendlandc2", 1, &k); }, &msg);
   EXPECT_NE(ierr, 0);
-  EXPECT_NE(g_errmsg.find("dimension 1"), std::string::npos) << "message: " << g_errmsg;
+  EXPECT_NE(msg.find("dimension 1"), std::string::npos) << "message: " << msg;
 }
 
 TEST(KernelRegistry, ListsBothTypes)

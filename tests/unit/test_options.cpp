@@ -20,23 +20,6 @@ using namespace gsphtest;
 
 #define PCHK(call) ASSERT_EQ((PetscErrorCode)(call), 0) << #call
 
-/* Runs f with errors returned; the first error's message in *msg. */
-static PetscErrorCode Keep(MPI_Comm, int, const char *, const char *, PetscErrorCode n, PetscErrorType p, const char *mess, void *ctx)
-{
-  std::string *msg = (std::string *)ctx;
-  if (p == PETSC_ERROR_INITIAL && msg->empty()) *msg = mess ? mess : "";
-  return n;
-}
-template <class F>
-PetscErrorCode Try(F &&f, std::string *msg)
-{
-  msg->clear();
-  PetscPushErrorHandler(Keep, msg);
-  const PetscErrorCode ierr = f();
-  PetscPopErrorHandler();
-  return ierr;
-}
-
 struct Values {
   PetscReal r = 1, a[2] = {0, 0};
   PetscInt  i = 0, n = 2, e = 0;

@@ -1,4 +1,4 @@
-/* Helpers shared by the solver unit tests (test_solver.cpp, test_halo_mpi.cpp, test_integrator.cpp, test_hourglass.cpp). */
+/* Helpers shared by the unit tests (test_solver.cpp, test_halo_mpi.cpp, test_integrator.cpp, test_hourglass.cpp, test_options.cpp, test_kernel.cpp, test_refine_maps.cpp). */
 #ifndef GSPH_TESTUTIL_H
 #define GSPH_TESTUTIL_H
 #include "../../src/sph/sphimpl.h"
@@ -7,6 +7,24 @@
 #include <vector>
 
 namespace gsphtest {
+
+/* Try(f, &msg): runs f with PETSc errors returned, not printed; f's error code, and the first
+   error's message in msg ("" if none). */
+inline PetscErrorCode KeepFirstError(MPI_Comm, int, const char *, const char *, PetscErrorCode n, PetscErrorType p, const char *mess, void *ctx)
+{
+  std::string *msg = (std::string *)ctx;
+  if (p == PETSC_ERROR_INITIAL && msg->empty()) *msg = mess ? mess : "";
+  return n;
+}
+template <class F>
+PetscErrorCode Try(F &&f, std::string *msg)
+{
+  msg->clear();
+  PetscPushErrorHandler(KeepFirstError, msg);
+  const PetscErrorCode ierr = f();
+  PetscPopErrorHandler();
+  return ierr;
+}
 
 /* A fresh options database, the default for this scope's life. */
 class OptionsScope {
