@@ -4,7 +4,7 @@
 # threads on an oversubscribed machine slow MPI runs down by orders of magnitude.
 find_package(GTest REQUIRED)
 
-add_executable(gsph_unit main.cpp test_units.cpp test_kernel.cpp test_eos.cpp test_solver.cpp test_solid.cpp test_integrator.cpp test_hourglass.cpp test_mohrcoulomb.cpp test_material.cpp test_geometry.cpp test_options.cpp)
+add_executable(gsph_unit main.cpp test_units.cpp test_kernel.cpp test_eos.cpp test_solver.cpp test_solid.cpp test_integrator.cpp test_hourglass.cpp test_mohrcoulomb.cpp test_material.cpp test_geometry.cpp test_options.cpp test_refine_maps.cpp)
 target_link_libraries(gsph_unit PRIVATE gsph_objects GTest::gtest) # the objects: the tests reach internal functions
 
 add_executable(gsph_halo_mpi main.cpp test_halo_mpi.cpp)
