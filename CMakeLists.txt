@@ -96,11 +96,16 @@ add_executable(gsph_material src/driver/gsph_material.cpp)
 set_target_properties(gsph_material PROPERTIES OUTPUT_NAME gsph-material)
 target_link_libraries(gsph_material PRIVATE gsph)
 
+# gsph-refine-maps: the error and stability maps of a particle split (SPHRefineMapCompute)
+add_executable(gsph_refine_maps src/driver/gsph_refine_maps.cpp)
+set_target_properties(gsph_refine_maps PROPERTIES OUTPUT_NAME gsph-refine-maps)
+target_link_libraries(gsph_refine_maps PRIVATE gsph)
+
 # Install: headers, library, driver, post-processing tool, CMake package, makefile.inc
 install(TARGETS gsph EXPORT GSPHTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/gsph)
-install(TARGETS gsph_driver gsph_material RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS gsph_driver gsph_material gsph_refine_maps RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/gsph FILES_MATCHING PATTERN "*.h")
 install(PROGRAMS tools/gsph-post DESTINATION ${CMAKE_INSTALL_BINDIR} OPTIONAL)
 install(EXPORT GSPHTargets NAMESPACE GSPH:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/GSPH)

@@ -58,3 +58,10 @@ endif()
 add_test(NAME tools_bishop COMMAND ${GSPH_PYTHON} ${PROJECT_SOURCE_DIR}/tests/tools/test_bishop.py
          --bishop ${PROJECT_SOURCE_DIR}/tools/gsph-bishop --examples ${PROJECT_SOURCE_DIR}/examples)
 set_tests_properties(tools_bishop PROPERTIES TIMEOUT 300)
+
+# tools/gsph-refine-maps and the executable gsph-refine-maps it runs (tests/tools/test_refine_maps.py):
+# coarse maps of both kernels (CSV shape, the stability flags against the seed's conditions, the
+# PNGs, minima.csv), a 3D map, and bad input naming the option and the value.
+add_test(NAME tools_refine_maps COMMAND ${GSPH_PYTHON} ${PROJECT_SOURCE_DIR}/tests/tools/test_refine_maps.py
+         --tool ${PROJECT_SOURCE_DIR}/tools/gsph-refine-maps --exe $<TARGET_FILE:gsph_refine_maps>)
+set_tests_properties(tools_refine_maps PROPERTIES TIMEOUT 300 ENVIRONMENT "OMP_NUM_THREADS=1;${GSPH_SANITIZER_ENV}")
