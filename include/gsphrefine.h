@@ -83,11 +83,13 @@ PETSC_EXTERN PetscReal SPHRefinePatternDaughterSpacing(const SPHRefinePattern *,
    values, SPHRefineMapDestroy frees the arrays. gsph-refine-maps writes a map as CSV.
 
    Defaults. SPHRefineDefaultParameters(kernel, dim, r_a, &eps, &alpha): GSPH's (eps, alpha), the
-   constrained minimum of the lattice pattern's map with h(x) = h_p and ij = 1 at steps of 0.01,
+   constrained minimum of the lattice pattern's map with h(x) = h_p and ij = SPH_REFINE_DEFAULT_IJ
+   (0.9: stable under a 10% compression of the spacing) at steps of 0.01,
    from a table (src/refine/maps.cpp) for the built-in kernels at r_a = 1.0, 1.2 and 1.3, computed
    from the map for another r_a (~0.3 s in 2D), and (0.5, 0.5) for a kernel the table lacks or a
    map with no stable point. */
 #define SPH_REFINE_MAPS_NQ 12
+#define SPH_REFINE_DEFAULT_IJ 0.9
 
 typedef struct {
   char      kernel[32], pattern[32];

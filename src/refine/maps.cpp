@@ -527,31 +527,35 @@ PetscErrorCode SPHRefineMapDestroy(SPHRefineMap *m)
 }
 
 /* GSPH's defaults: the constrained minimum of SPHRefineMapCompute for the lattice pattern,
-   h(x) = h_p, ij = 1, the grid [0.2, 0.8] x [0.4, 0.8] at steps of 0.01, nq 12, computed with
-     gsph-refine-maps -kernel K -dim D -ra R -hx parent -ij 1
+   h(x) = h_p, the stability conditions at ij = SPH_REFINE_DEFAULT_IJ = 0.9 (stable under a 10%
+   compression of the neighbours' spacing, not only at rest), the grid [0.2, 0.8] x [0.4, 0.8] at
+   steps of 0.01, nq 12, computed with
+     gsph-refine-maps -kernel K -dim D -ra R -hx parent -ij 0.9
    (tools/gsph-refine-maps writes every map; tests/unit/test_refine_maps.cpp recomputes each
    entry). The cubic spline's minimum is the apex of its stable region, eps = ij/2 and
-   alpha = ij/(2 q* r_a) rounded down to the grid, where conditions 1 and 2 meet (at r_a = 1 the
-   apex (0.5, 0.75) lies on both boundaries: marginal, stable); Wendland C2's smaller q* = 1/2 puts
-   that apex above alpha = 0.8 for r_a < 1.25, and its minimum then lies on the edge alpha = 0.8
-   of the searched range, where E keeps falling towards the unrefined alpha = 1, eps = 0. */
+   alpha = ij/(2 q* r_a) rounded down to the grid, where conditions 1 and 2 meet. At ij = 1 the
+   apex (0.50, 0.62 at r_a = 1.2, E = 0.127) has the least error, but it clears conditions 1 and 2
+   by 0.004 d_ref: in the bar collapse (doc/validation.md 12) 6.0% of its solid pairs ended inside
+   2h/3 (uniform runs 1.4-2.1%), against 4.8% at (0.45, 0.56), which also matched the fine run's
+   surface best. Wendland C2's smaller q* = 1/2 puts its apex higher; at r_a = 1.0 its minimum lies
+   on the edge alpha = 0.8 of the searched range. */
 static const struct {
   const char *kernel;
   PetscInt    dim;
   PetscReal   ra, eps, alpha, E;
 } SPHRefineDefaults[] = {
-  {"cubic",      2, 1.0, 0.50, 0.75, 5.881811e-03},
-  {"cubic",      2, 1.2, 0.50, 0.62, 1.273912e-01},
-  {"cubic",      2, 1.3, 0.50, 0.57, 2.373124e-01},
-  {"cubic",      3, 1.0, 0.50, 0.75, 7.499872e-03},
-  {"cubic",      3, 1.2, 0.50, 0.62, 1.914613e-01},
-  {"cubic",      3, 1.3, 0.50, 0.57, 3.673478e-01},
+  {"cubic",      2, 1.0, 0.45, 0.67, 5.652475e-02},
+  {"cubic",      2, 1.2, 0.45, 0.56, 2.697190e-01},
+  {"cubic",      2, 1.3, 0.45, 0.51, 4.382124e-01},
+  {"cubic",      3, 1.0, 0.45, 0.67, 8.194409e-02},
+  {"cubic",      3, 1.2, 0.45, 0.56, 4.203518e-01},
+  {"cubic",      3, 1.3, 0.45, 0.51, 7.011208e-01},
   {"wendlandc2", 2, 1.0, 0.45, 0.80, 4.042485e-03},
-  {"wendlandc2", 2, 1.2, 0.52, 0.80, 4.243497e-03},
-  {"wendlandc2", 2, 1.3, 0.50, 0.76, 1.896284e-02},
+  {"wendlandc2", 2, 1.2, 0.45, 0.75, 2.539941e-02},
+  {"wendlandc2", 2, 1.3, 0.45, 0.69, 7.482588e-02},
   {"wendlandc2", 3, 1.0, 0.46, 0.80, 2.503181e-03},
-  {"wendlandc2", 3, 1.2, 0.52, 0.80, 3.897340e-03},
-  {"wendlandc2", 3, 1.3, 0.50, 0.76, 2.959547e-02},
+  {"wendlandc2", 3, 1.2, 0.45, 0.75, 4.024118e-02},
+  {"wendlandc2", 3, 1.3, 0.45, 0.69, 1.216163e-01},
 };
 
 PetscErrorCode SPHRefineDefaultParameters(const char kernel[], PetscInt dim, PetscReal ra, PetscReal *eps, PetscReal *alpha)
@@ -582,6 +586,7 @@ PetscErrorCode SPHRefineDefaultParameters(const char kernel[], PetscInt dim, Pet
     s.dim        = dim;
     s.ra         = ra;
     s.stableonly = PETSC_TRUE;
+    s.ij         = SPH_REFINE_DEFAULT_IJ;
     PetscCall(SPHRefineMapCompute(&s, &m));
     if (m.imin >= 0) {
       *eps   = SPHRefineMapEps(&m, m.imin);

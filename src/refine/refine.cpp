@@ -41,15 +41,6 @@
 
 const char *const SPHRefineCriteria[] = {"none", "strain", "plastic_strain", "velocity_gradient", "region", "SPHRefineCriterion", "SPH_REFINE_", NULL};
 
-/* GSPH's default (eps, alpha) for the case's kernel and pattern */
-static PetscErrorCode RefineDefaults(SPH sph, PetscReal *eps, PetscReal *alpha)
-{
-  PetscFunctionBegin;
-  *eps   = 0.5;
-  *alpha = 0.5;
-  PetscFunctionReturn(0);
-}
-
 PetscErrorCode SPHRefineSetFromOptions_Private(SPH sph, PetscOptionItems *PetscOptionsObject)
 {
   MPI_Comm    comm = PetscObjectComm((PetscObject)sph);
@@ -71,16 +62,13 @@ PetscErrorCode SPHRefineSetFromOptions_Private(SPH sph, PetscOptionItems *PetscO
   }
   PetscCall(SPHRefinePatternGet(sph->refine_pattern_name, sph->dim, &sph->refine_pattern));
   PetscCheck(sph->refine_pattern, comm, PETSC_ERR_ARG_UNKNOWN_TYPE, "-sph_refine_pattern %s: not a refinement pattern in %" PetscInt_FMT "D (%s)", sph->refine_pattern_name, sph->dim, list);
-  if (sph->refine_eps < 0 || sph->refine_alpha < 0) {
-    PetscReal e, a;
-    PetscCall(RefineDefaults(sph, &e, &a));
-    if (sph->refine_eps < 0) sph->refine_eps = e;
-    if (sph->refine_alpha < 0) sph->refine_alpha = a;
-  }
-  PetscCall(PetscOptionsReal("-sph_refine_epsilon", "Dynamic refinement: neighbouring daughters are epsilon d_ref apart (d_ref the mother's spacing) [-], in (0, 1)", "None", sph->refine_eps, &sph->refine_eps, &set));
-  PetscCheck(sph->refine_eps > 0 && sph->refine_eps < 1, comm, PETSC_ERR_ARG_OUTOFRANGE, "-sph_refine_epsilon %g is outside (0, 1)", (double)sph->refine_eps);
-  PetscCall(PetscOptionsReal("-sph_refine_alpha", "Dynamic refinement: a daughter's smoothing length over its mother's h_d/h [-], in (0, 1)", "None", sph->refine_alpha, &sph->refine_alpha, &set));
-  PetscCheck(sph->refine_alpha > 0 && sph->refine_alpha < 1, comm, PETSC_ERR_ARG_OUTOFRANGE, "-sph_refine_alpha %g is outside (0, 1)", (double)sph->refine_alpha);
+  /* unset (-1): the kernel's default from the error and stability maps, for the refined bodies' h
+     factor, once the bodies are read (SPHRefineResolveDefaults_Private) */
+  sph->refine_eps = sph->refine_alpha = -1;
+  PetscCall(PetscOptionsReal("-sph_refine_epsilon", "Dynamic refinement: neighbouring daughters are epsilon d_ref apart (d_ref the mother's spacing) [-], in (0, 1) (default: the kernel's, the least kernel-gradient error of the stable splits, doc/validation.md 11)", "SPHRefineDefaultParameters", sph->refine_eps, &sph->refine_eps, &set));
+  PetscCheck(!set || (sph->refine_eps > 0 && sph->refine_eps < 1), comm, PETSC_ERR_ARG_OUTOFRANGE, "-sph_refine_epsilon %g is outside (0, 1)", (double)sph->refine_eps);
+  PetscCall(PetscOptionsReal("-sph_refine_alpha", "Dynamic refinement: a daughter's smoothing length over its mother's h_d/h [-], in (0, 1) (default: the kernel's, as -sph_refine_epsilon)", "SPHRefineDefaultParameters", sph->refine_alpha, &sph->refine_alpha, &set));
+  PetscCheck(!set || (sph->refine_alpha > 0 && sph->refine_alpha < 1), comm, PETSC_ERR_ARG_OUTOFRANGE, "-sph_refine_alpha %g is outside (0, 1)", (double)sph->refine_alpha);
   PetscCall(PetscOptionsInt("-sph_refine_interval", "Dynamic refinement: steps between checks of the criteria", "None", sph->refine_interval, &sph->refine_interval, NULL));
   PetscCheck(sph->refine_interval >= 1, comm, PETSC_ERR_ARG_OUTOFRANGE, "-sph_refine_interval %" PetscInt_FMT " must be >= 1", sph->refine_interval);
   PetscFunctionReturn(0);
@@ -134,6 +122,24 @@ PetscErrorCode SPHRefineBodySetFromOptions_Private(SPH sph, SPHBody *b)
   }
   PetscOptionsEnd();
   r->criterion = crit;
+  PetscFunctionReturn(0);
+}
+
+/* Unset -sph_refine_epsilon and -sph_refine_alpha: GSPH's defaults for the kernel, the dimension
+   and the h factor of the first refined body (SPHRefineDefaultParameters: a table for h factors
+   1.0, 1.2 and 1.3, the map otherwise). A case without refinement keeps (0.5, 0.5), unused. */
+PetscErrorCode SPHRefineResolveDefaults_Private(SPH sph)
+{
+  PetscReal e = 0.5, a = 0.5;
+
+  PetscFunctionBegin;
+  for (PetscInt b = 0; b < sph->nbodies; b++)
+    if (sph->bodies[b].refine.criterion != SPH_REFINE_NONE) {
+      PetscCall(SPHRefineDefaultParameters(sph->kernel_type, sph->dim, sph->bodies[b].hfac, &e, &a));
+      break;
+    }
+  if (sph->refine_eps < 0) sph->refine_eps = e;
+  if (sph->refine_alpha < 0) sph->refine_alpha = a;
   PetscFunctionReturn(0);
 }
 

@@ -438,6 +438,7 @@ static PetscErrorCode SPHSetFromOptions_Read(SPH sph)
     sph->bparams[b] = sph->bodies[b].p;
     if (sph->bodies[b].refine.criterion != SPH_REFINE_NONE) sph->refine = PETSC_TRUE;
   }
+  PetscCall(SPHRefineResolveDefaults_Private(sph));
   {
     PetscBool moving = PETSC_FALSE;
     for (PetscInt b = 0; b < sph->nbodies; b++) {

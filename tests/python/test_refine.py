@@ -88,6 +88,18 @@ def test_split_conserves(dim):
         return fsum_cols(m[:, None] * np.cross(r, v))
     La, Lb = ang(a), ang(b)
     assert np.max(np.abs(La - Lb)) <= 1e-14 * np.max(np.abs(La))
+    # elastic strain energy sum V sigma:C^-1:sigma / 2 (E = 3K(1 - 2 nu), nu = 0.3): what the
+    # interpolated stresses change; measured, printed (stated in doc/validation.md)
+    def strain_energy(f):
+        E, nu = 3e6 * (1 - 0.6), 0.3
+        sg = f["stress"]
+        tr = sg[:, 0] + sg[:, 1] + sg[:, 2]
+        ss = np.sum(sg[:, :3] ** 2, axis=1) + 2 * np.sum(sg[:, 3:] ** 2, axis=1)
+        return math.fsum(f["mass"][:, 0] / f["density"][:, 0] * ((1 + nu) * ss - nu * tr * tr) / (2 * E))
+    Wa, Wb = strain_energy(a), strain_energy(b)
+    print("%dD: split %d of %d particles: angular momentum %.3e relative, centre of mass %.1e m, strain energy %.6g -> %.6g J (%+.2e relative)"
+          % (dim, len(pick), n0, np.max(np.abs(La - Lb)) / np.max(np.abs(La)), np.max(np.abs(com(a) - com(b))), Wa, Wb, Wb / Wa - 1))
+    assert abs(Wb / Wa - 1) < 0.05
     # each mother's daughters
     byid = {i: k for k, i in enumerate(a["id"])}
     mothers = a["id"][pick]

@@ -941,7 +941,7 @@ def test_refine():
     (b) plastic strain: at every output no unsplit particle exceeds the threshold (the check runs
         before the output), the level never exceeds the maximum, and the summary counts the splits;
     (c) 1, 2 and 3 ranks split the same particles: the same ids, levels and mothers, positions to
-        round-off; (d) a restart of the refined run from a checkpoint equals the uninterrupted run bit
+        round-off, and the partition's work per rank stays balanced as the refined region grows; (d) a restart of the refined run from a checkpoint equals the uninterrupted run bit
         for bit on 2 ranks."""
     import math
     dp = 0.004
@@ -996,6 +996,15 @@ def test_refine():
             if np.any(bad):
                 fail("%d ranks, t = %g: %d unsplit particles with plastic strain above %g (max %g)" % (r, t, np.count_nonzero(bad), thr, ep[bad].max()))
         res[r] = refine_fields(last_h5(d))
+        if r > 1:  # the partition follows the refined region: work per rank (walls 1/4) within the rebalance threshold
+            with h5py.File(last_h5(d), "r") as h:
+                rk = np.asarray(h["/particle_fields/rank"]).ravel().astype(int)
+                kd = np.asarray(h["/particle_fields/kind"]).ravel().astype(int)
+            work = np.bincount(rk, weights=np.where(kd == 1, 0.25, 1.0), minlength=r)
+            imb = work.max() * r / work.sum()
+            print("%d ranks: work per rank %s, max/mean %.3f" % (r, np.round(work, 1).tolist(), imb))
+            if imb > 1.15:
+                fail("%d ranks: the partition did not follow the refinement (max/mean work %.3f)" % (r, imb))
         sm = summary(os.path.join(d, "summary.json"))["refinement"]
         lev = res[r][3]
         if sm["splits"] != np.count_nonzero(lev == 1) // 4 or sm["particles_by_level"] != [int(np.count_nonzero(lev == k)) for k in range(lev.max() + 1)]:

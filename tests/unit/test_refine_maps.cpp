@@ -385,7 +385,7 @@ TEST(RefineMaps, DefaultsAreTheConstrainedMinimum)
         ASSERT_EQ(SPHRefineDefaultParameters(kn, dim, ra, &eps, &alpha), 0);
         const std::string what = std::string(kn) + " " + std::to_string((int)dim) + "D r_a " + std::to_string(ra);
         PetscBool         u[3];
-        ASSERT_EQ(SPHRefineStabilityKernel(kn, eps, alpha, ra, 1.0, u), 0);
+        ASSERT_EQ(SPHRefineStabilityKernel(kn, eps, alpha, ra, SPH_REFINE_DEFAULT_IJ, u), 0);
         EXPECT_FALSE(u[0] || u[1] || u[2]) << what << ": the default is unstable";
         const PetscReal E = Error(kn, "lattice", dim, eps, alpha, ra, PETSC_FALSE);
         ASSERT_EQ(SPHRefineMapSpecDefault(&s), 0);
@@ -393,6 +393,7 @@ TEST(RefineMaps, DefaultsAreTheConstrainedMinimum)
         s.dim        = dim;
         s.ra         = ra;
         s.stableonly = PETSC_TRUE;
+        s.ij         = SPH_REFINE_DEFAULT_IJ;
         s.eps[0]     = eps - 0.02;
         s.eps[1]     = eps + 0.02;
         s.alpha[0]   = std::max(0.4, alpha - 0.02);
@@ -409,14 +410,15 @@ TEST(RefineMaps, DefaultsAreTheConstrainedMinimum)
         s.dim        = dim;
         s.ra         = ra;
         s.stableonly = PETSC_TRUE;
+        s.ij         = SPH_REFINE_DEFAULT_IJ;
         s.n[0]       = 13;
         s.n[1]       = 9;
         ASSERT_EQ(SPHRefineMapCompute(&s, &m), 0);
         if (m.imin >= 0) { EXPECT_GE(m.E[m.imin + s.n[0] * m.jmin], E * (1 - 1e-9)) << what; } /* a coarse point may be the entry */
         ASSERT_EQ(SPHRefineMapDestroy(&m), 0);
         if (!std::string(kn).compare("cubic")) {
-          EXPECT_NEAR(eps, 0.5, kTolGrid) << what;
-          EXPECT_NEAR(alpha, std::floor(100 / (2 * (2.0 / 3.0) * ra) + 1e-9) / 100, kTolGrid) << what;
+          EXPECT_NEAR(eps, SPH_REFINE_DEFAULT_IJ / 2, kTolGrid) << what;
+          EXPECT_NEAR(alpha, std::floor(100 * SPH_REFINE_DEFAULT_IJ / (2 * (2.0 / 3.0) * ra) + 1e-9) / 100, kTolGrid) << what;
         }
       }
 }
@@ -427,8 +429,8 @@ TEST(RefineMaps, DefaultsFallbacks)
 {
   PetscReal eps, alpha;
   ASSERT_EQ(SPHRefineDefaultParameters("cubic", 2, 1.1, &eps, &alpha), 0);
-  EXPECT_NEAR(eps, 0.5, kTolGrid);
-  EXPECT_NEAR(alpha, 0.68, kTolGrid); /* 1/(2 (2/3) 1.1) = 0.6818 */
+  EXPECT_NEAR(eps, 0.45, kTolGrid);
+  EXPECT_NEAR(alpha, 0.61, kTolGrid); /* 0.9/(2 (2/3) 1.1) = 0.6136 */
   ASSERT_EQ(SPHKernelRegister("test_cubic_copy", [](SPHKernel *k) -> PetscErrorCode { return SPHKernelSetUp("cubic", k->dim, k); }), 0);
   ASSERT_EQ(SPHRefineDefaultParameters("test_cubic_copy", 2, 1.2, &eps, &alpha), 0);
   EXPECT_EQ(eps, 0.5);
