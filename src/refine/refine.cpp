@@ -100,7 +100,7 @@ PetscErrorCode SPHRefineBodySetFromOptions_Private(SPH sph, SPHBody *b)
     PetscCheck(r->max_level >= 0 && r->max_level <= 16, comm, PETSC_ERR_ARG_OUTOFRANGE, "body %s: -%srefine_max_level %" PetscInt_FMT " is outside [0, 16]", b->name, b->prefix, r->max_level);
     PetscCall(PetscOptionsReal("-refine_min_spacing", "Smallest particle spacing refinement may make [m] (0: only -refine_max_level limits it)", "None", r->min_spacing, &r->min_spacing, NULL));
     PetscCheck(r->min_spacing >= 0 && r->min_spacing <= b->dp, comm, PETSC_ERR_ARG_OUTOFRANGE, "body %s: -%srefine_min_spacing %g m is outside [0, dp = %g m]", b->name, b->prefix, (double)r->min_spacing, (double)b->dp);
-    PetscReal box[6];
+    PetscReal box[6] = {0, 0, 0, 0, 0, 0};
     n = 2 * sph->dim;
     PetscCall(PetscOptionsRealArray("-refine_box", "Region of refinement: the box lower,upper corners (2*dim values) [m]", "None", box, &n, &r->box_set));
     if (r->box_set) {
