@@ -534,18 +534,7 @@ static PetscErrorCode ReadCheckpoint(SPH sph, const char file[], int trailer)
         PetscCall(DMSwarmGetField(sph->sw, SPH_FIELD_MOTHER, NULL, NULL, (void **)&mother));
         for (PetscInt p = 0; p < n; p++) mother[p] = (buf[p] >= -1 && buf[p] < (PetscReal)next_id) ? (PetscInt64)buf[p] : -1;
         PetscCall(DMSwarmRestoreField(sph->sw, SPH_FIELD_MOTHER, NULL, NULL, (void **)&mother));
-      } else if (sph->refine) {
-        PetscInt   *level;
-        PetscInt64 *mother;
-        PetscCall(DMSwarmGetField(sph->sw, SPH_FIELD_LEVEL, NULL, NULL, (void **)&level));
-        PetscCall(DMSwarmGetField(sph->sw, SPH_FIELD_MOTHER, NULL, NULL, (void **)&mother));
-        for (PetscInt p = 0; p < n; p++) {
-          level[p]  = 0;
-          mother[p] = -1;
-        }
-        PetscCall(DMSwarmRestoreField(sph->sw, SPH_FIELD_MOTHER, NULL, NULL, (void **)&mother));
-        PetscCall(DMSwarmRestoreField(sph->sw, SPH_FIELD_LEVEL, NULL, NULL, (void **)&level));
-      }
+      } else if (sph->refine) PetscCall(SPHRefineInitFields_Private(sph, 0));
     }
     PetscCall(ReadArray(comm, viewer, file, "/particles", "body", n, 1, buf.data()));
     PetscCall(DMSwarmGetField(sph->sw, SPH_FIELD_BODY, NULL, NULL, (void **)&body));

@@ -143,6 +143,26 @@ PetscErrorCode SPHRefineResolveDefaults_Private(SPH sph)
   PetscFunctionReturn(0);
 }
 
+/* The lattice's particles: level 0, no mother (every local particle from first on). */
+PetscErrorCode SPHRefineInitFields_Private(SPH sph, PetscInt first)
+{
+  PetscInt    n;
+  PetscInt   *level;
+  PetscInt64 *mother;
+
+  PetscFunctionBegin;
+  PetscCall(DMSwarmGetLocalSize(sph->sw, &n));
+  PetscCall(DMSwarmGetField(sph->sw, SPH_FIELD_LEVEL, NULL, NULL, (void **)&level));
+  PetscCall(DMSwarmGetField(sph->sw, SPH_FIELD_MOTHER, NULL, NULL, (void **)&mother));
+  for (PetscInt p = first; p < n; p++) {
+    level[p]  = 0;
+    mother[p] = -1;
+  }
+  PetscCall(DMSwarmRestoreField(sph->sw, SPH_FIELD_MOTHER, NULL, NULL, (void **)&mother));
+  PetscCall(DMSwarmRestoreField(sph->sw, SPH_FIELD_LEVEL, NULL, NULL, (void **)&level));
+  PetscFunctionReturn(0);
+}
+
 /* The smoothing length of a body's particle of the given level: h_factor dp alpha^level, formed by
    the same products as the splits form it (so that a checkpoint can check it exactly). */
 PetscReal SPHRefineLevelH_Private(SPH sph, const SPHBody *b, PetscInt level)
@@ -227,7 +247,10 @@ static PetscBool Fires(SPH sph, PetscInt p, const PetscReal *xp, PetscInt lev)
     const PetscReal *e = xp + SPH_EOFF(dim);
     return (PetscBool)(e[0] * e[0] + e[1] * e[1] + e[2] * e[2] > r->threshold);
   }
-  case SPH_REFINE_PLASTIC: return (PetscBool)(b->p.ep >= 0 && xp[b->p.ep] > r->threshold);
+  case SPH_REFINE_PLASTIC: { /* the offset the material layout set (sph->bparams; the body's own copy predates it) */
+    const PetscInt ep = sph->bparams[sph->B[p]].ep;
+    return (PetscBool)(ep >= 0 && xp[ep] > r->threshold);
+  }
   case SPH_REFINE_VELOCITY_GRADIENT: return (PetscBool)(sph->Gv[p] > r->threshold);
   default: return PETSC_TRUE; /* region */
   }

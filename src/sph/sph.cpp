@@ -527,20 +527,7 @@ PetscErrorCode SPHSetUp(SPH sph)
     PetscCall(SPHCheckpointRead_Private(sph, sph->restart_file));
   } else {
     PetscCall(SPHCreateBodies_Private(sph));
-    if (sph->refine) { /* the lattice's particles: level 0, no mother */
-      PetscInt    n;
-      PetscInt   *level;
-      PetscInt64 *mother;
-      PetscCall(DMSwarmGetLocalSize(sph->sw, &n));
-      PetscCall(DMSwarmGetField(sph->sw, SPH_FIELD_LEVEL, NULL, NULL, (void **)&level));
-      PetscCall(DMSwarmGetField(sph->sw, SPH_FIELD_MOTHER, NULL, NULL, (void **)&mother));
-      for (PetscInt p = 0; p < n; p++) {
-        level[p]  = 0;
-        mother[p] = -1;
-      }
-      PetscCall(DMSwarmRestoreField(sph->sw, SPH_FIELD_MOTHER, NULL, NULL, (void **)&mother));
-      PetscCall(DMSwarmRestoreField(sph->sw, SPH_FIELD_LEVEL, NULL, NULL, (void **)&level));
-    }
+    if (sph->refine) PetscCall(SPHRefineInitFields_Private(sph, 0)); /* the lattice's particles: level 0, no mother */
     PetscCall(SPHPartitionSetUp_Private(sph));
     PetscCall(SPHPartitionRebalance_Private(sph, PETSC_TRUE));
     PetscCall(SPHMigrate_Private(sph));

@@ -286,6 +286,7 @@ PETSC_INTERN PetscErrorCode SPHFactorOfSafetyCheck_Private(SPH);
 PETSC_INTERN PetscErrorCode SPHRefineSetFromOptions_Private(SPH, PetscOptionItems *); /* refine/refine.cpp */
 PETSC_INTERN PetscErrorCode SPHRefineBodySetFromOptions_Private(SPH, SPHBody *);
 PETSC_INTERN PetscErrorCode SPHRefineResolveDefaults_Private(SPH);
+PETSC_INTERN PetscErrorCode SPHRefineInitFields_Private(SPH, PetscInt);
 PETSC_INTERN PetscErrorCode SPHRefineApply_Private(SPH, PetscInt64 *);
 PETSC_INTERN PetscReal      SPHRefineLevelH_Private(SPH, const SPHBody *, PetscInt);
 PETSC_INTERN void           SPHSwarmFields_Private(SPH, std::vector<const char *> &); /* partition/partition.cpp: the swarm's own fields */
