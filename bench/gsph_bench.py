@@ -124,6 +124,7 @@ def main():
     ap.add_argument("--max-ranks", type=int, default=2)
     ap.add_argument("--max-threads", type=int, default=2)
     ap.add_argument("--sphinxsys-case", action="store_true", help="also time the bar collapse run quoted for SPHinXsys (minutes)")
+    ap.add_argument("--only", action="store_true", help="with --refine, --fos or --sphinxsys-case: only those, not the four standard cases and the size sweep")
     ap.add_argument("--refine", action="store_true", help="also a refined case (the 2D aluminium collapse with the right half of the block split at the start) beside the uniform coarse and fine ones, 1 and 2 threads and ranks")
     ap.add_argument("--fos", action="store_true", help="also time a factor of safety: the 2D ACADS slope at H/20, bisection to 1%%, 1 and 2 threads (minutes)")
     ap.add_argument("--neighbours", action="store_true", help="only the neighbour search: candidates per pair and build time, one h and refined blocks, 2D and 3D")
@@ -143,6 +144,8 @@ def main():
     ]
     print("GSPH benchmark (%s); timings are noisy on shared machines: compare ratios within one run" % (os.uname().nodename))
     pairs1 = {}
+    if a.only:
+        cases = []
     for name, case, args in cases:
         s1 = run(a.gsph, case, args, 1, 1, work)
         base = line("%s, 1 rank x 1 thread" % name, s1)
@@ -155,7 +158,7 @@ def main():
         while r <= a.max_ranks:
             line("%s, %d ranks x 1 thread" % (name, r), run(a.gsph, case, args, r, 1, work), base, r)
             r *= 2
-    for d in ("2D", "3D"):
+    for d in ("2D", "3D") if cases else ():
         fl, so = pairs1["%s dam break" % d], pairs1["2D aluminium collapse" if d == "2D" else "3D soil collapse"]
         print("%s: cost per pair of the soil rates relative to the fluid rates: %.2f" % (d, fl / so))
     if a.sphinxsys_case:
@@ -196,6 +199,8 @@ def main():
             with open(summ) as fp:
                 f = json.load(fp)["factor_of_safety"]
             print("factor of safety, 2D ACADS slope (H/20), %d thread%s: F = %.3f in %.1f s (%d trials, %.1f s each)" % (t, "s" if t > 1 else "", f["F"], wall, len(f["trials"]), wall / len(f["trials"])))
+    if a.only:
+        return
     print("2D dam break, 1 core, size sweep: pair interactions/s should stay flat (particle-steps/s also")
     print("moves with the share of wall particles, which have fewer pairs)")
     sweep = [("0.0014", "100"), ("0.00068", "60")] + ([] if q else [("0.00021", "30")])
