@@ -270,7 +270,7 @@ PetscReal SPHSolidSpacing_Private(SPH sph)
 }
 
 /* Solid integrity: for every owned solid particle, the closest solid neighbour over the pair's mean
-   spacing and whether it has one inside its support. */
+   spacing (a refined particle's own, d_L) and whether it has one inside its support. */
 template <int DIM>
 struct SolidStructurePass {
   static constexpr bool      kF = false, kStop = false;
@@ -278,6 +278,7 @@ struct SolidStructurePass {
   const PetscInt      *B;
   const SPHBodyParams *bp;
   PetscReal           *ratio; /* per owned particle: the closest pair over its spacing, or +inf */
+  const PetscReal     *S;     /* refinement: each owned and ghost particle's spacing (NULL: the body's dp) */
 
   struct Local {
     PetscReal best;
@@ -291,7 +292,7 @@ struct SolidStructurePass {
     ratio[i] = -1; /* not a solid */
     return bp[B[i]].kind == SPH_BODY_SOLID;
   }
-  void      pair(PetscInt i, const gsph::Pair<DIM> &p, Local &L) const { L.best = PetscMin(L.best, p.rij / (0.5 * (bp[B[i]].dp + bp[B[p.j]].dp))); }
+  void      pair(PetscInt i, const gsph::Pair<DIM> &p, Local &L) const { L.best = PetscMin(L.best, p.rij / (S ? 0.5 * (S[i] + S[p.j]) : 0.5 * (bp[B[i]].dp + bp[B[p.j]].dp))); }
   PetscReal finish(PetscInt i, Local &L) const
   {
     ratio[i] = L.best;
@@ -312,9 +313,15 @@ PetscErrorCode SPHComputeSolidStructure(SPH sph, PetscReal *min_ratio, PetscInt 
   PetscCall(DMSwarmGetField(sph->sw, SPH_FIELD_STATE, NULL, NULL, (void **)&state));
   PetscCall(SPHHaloUpdateState_Private(sph, state));
   PetscCall(DMSwarmRestoreField(sph->sw, SPH_FIELD_STATE, NULL, NULL, (void **)&state));
+  std::vector<PetscReal> spacing; /* refined particles are closer than their body's dp: their own spacing */
+  if (sph->refine) {
+    const PetscInt nt = sph->nown + sph->nghost;
+    spacing.resize(nt);
+    for (PetscInt p = 0; p < nt; p++) spacing[p] = SPHRefineParticleSpacing_Private(sph, &sph->bodies[sph->B[p]], sph->H[p]);
+  }
   gsph::WithKernel(sph, [&](auto K, auto D) {
     constexpr int           DIM = decltype(D)::value;
-    SolidStructurePass<DIM> pass{sph->B.data(), sph->bparams, ratio.data()};
+    SolidStructurePass<DIM> pass{sph->B.data(), sph->bparams, ratio.data(), spacing.empty() ? NULL : spacing.data()};
     gsph::Traverse<DIM>(sph, gsph::StateSource(sph), K, pass);
   });
   for (PetscInt i = 0; i < sph->nown; i++) {

@@ -180,6 +180,15 @@ static PetscReal LevelSpacing(SPH sph, const SPHBody *b, PetscInt level)
   return d;
 }
 
+/* The spacing of a body's particle of smoothing length h: its level from h = h_factor dp alpha^L,
+   then d_L (for diagnostics that compare distances with the spacing; ghosts carry h, not the level). */
+PetscReal SPHRefineParticleSpacing_Private(SPH sph, const SPHBody *b, PetscReal h)
+{
+  if (!sph->refine) return b->dp;
+  const PetscReal L = PetscLogReal(b->hfac * b->dp / h) / PetscLogReal(1.0 / sph->refine_alpha);
+  return LevelSpacing(sph, b, PetscMax(0, (PetscInt)PetscFloorReal(L + 0.5)));
+}
+
 namespace {
 /* |grad v| of the owned moving particles: the plain SPH gradient sum_j V_j (v_j - v_i) (x) grad_i W_ij
    over the moving neighbours. */

@@ -289,6 +289,7 @@ PETSC_INTERN PetscErrorCode SPHRefineResolveDefaults_Private(SPH);
 PETSC_INTERN PetscErrorCode SPHRefineInitFields_Private(SPH, PetscInt);
 PETSC_INTERN PetscErrorCode SPHRefineApply_Private(SPH, PetscInt64 *);
 PETSC_INTERN PetscReal      SPHRefineLevelH_Private(SPH, const SPHBody *, PetscInt);
+PETSC_INTERN PetscReal      SPHRefineParticleSpacing_Private(SPH, const SPHBody *, PetscReal);
 PETSC_INTERN void           SPHSwarmFields_Private(SPH, std::vector<const char *> &); /* partition/partition.cpp: the swarm's own fields */
 #define TSSPHVERLET "sphverlet"
 PETSC_INTERN PetscErrorCode TSCreate_SPHVerlet(TS);                  /* sph/verlet.cpp */
