@@ -115,6 +115,8 @@ def main():
     ap.add_argument("--points", default="", help="eps:alpha,... (default: the seed's four and GSPH's default)")
     ap.add_argument("--threads", type=int, default=1)
     ap.add_argument("--ranks", type=int, default=1)
+    ap.add_argument("--extra", default="", help="more options of the refined runs, space separated (e.g. '-bars_refine_coarsen_speed 0.005')")
+    ap.add_argument("--tag", default="", help="appended to the refined runs' labels")
     ap.add_argument("--keep", default="", help="keep each run's output and summary under this directory")
     ap.add_argument("--no-uniform", action="store_true", help="skip the coarse and fine runs (with --keep: read them from there)")
     a = ap.parse_args()
@@ -127,7 +129,8 @@ def main():
             ref = ["-sph_dp", str(a.dp), "-%s_refine" % body, a.criterion, "-%s_refine_threshold" % body, str(a.threshold)]
             if pt is not None:
                 ref += ["-sph_refine_epsilon", str(pt[0]), "-sph_refine_alpha", str(pt[1])]
-            runs.append(("refined %s" % ("(%g, %g)" % pt if pt else "default"), ref))
+            ref += a.extra.split()
+            runs.append(("refined %s%s" % ("(%g, %g)" % pt if pt else "default", a.tag), ref))
         res = {}
         with tempfile.TemporaryDirectory() as tmp:
             for k, (label, args) in enumerate(runs):
@@ -165,7 +168,7 @@ def main():
             else:
                 pd = float("nan")
             rf = s.get("refinement")
-            extra = "(%g, %g) %d splits, by level %s" % (rf["epsilon"], rf["alpha"], rf["splits"], rf["particles_by_level"]) if rf else ""
+            extra = "(%g, %g) %d splits, %d merges, by level %s" % (rf["epsilon"], rf["alpha"], rf["splits"], rf["merges"], rf["particles_by_level"]) if rf else ""
             print("%-24s %8d %7d %8.1f %9.4f %+8.2f%% %8.2f%% %8.3f %8.3f%% %11.3e %s" % (label, s["particles"], s["steps"], s["performance"]["wall_time"], ro, 100 * dro, 100 * pd,
                                                                       s["pairs"][0], 100 * s["pairs"][1], s["performance"]["pair_interactions_per_second"], extra))
         sys.stdout.flush()

@@ -124,7 +124,7 @@ PetscErrorCode SPHWriteSummary(SPH sph, const char file[])
     if (sph->strength_factor != 1) fprintf(fp, "  \"strength_reduction\": %.10g,\n", (double)sph->strength_factor);
     if (sph->kinetic_damping) fprintf(fp, "  \"kinetic_damping_resets\": %d,\n", (int)sph->nresets);
     if (sph->refine) {
-      fprintf(fp, "  \"refinement\": {\"pattern\": \"%s\", \"daughters\": %d, \"epsilon\": %.10g, \"alpha\": %.10g, \"splits\": %lld, \"split_steps\": %d, \"particles_by_level\": [", sph->refine_pattern->name, (int)sph->refine_pattern->M, (double)sph->refine_eps, (double)sph->refine_alpha, (long long)sph->refine_splits, (int)sph->refine_events);
+      fprintf(fp, "  \"refinement\": {\"pattern\": \"%s\", \"daughters\": %d, \"epsilon\": %.10g, \"alpha\": %.10g, \"splits\": %lld, \"split_steps\": %d, \"merges\": %lld, \"particles_by_level\": [", sph->refine_pattern->name, (int)sph->refine_pattern->M, (double)sph->refine_eps, (double)sph->refine_alpha, (long long)sph->refine_splits, (int)sph->refine_events, (long long)sph->refine_merges);
       for (size_t l = 0; l < bylevel.size(); l++) fprintf(fp, "%s%lld", l ? ", " : "", (long long)bylevel[l]);
       fprintf(fp, "]},\n");
     }

@@ -220,6 +220,8 @@ PetscErrorCode SPHWriteCheckpoint(SPH sph, const char file[])
       PetscCall(PetscViewerHDF5WriteAttribute(viewer, "/", "refine_checked", PETSC_INT, &sph->refine_checked));
       PetscCall(PetscViewerHDF5WriteAttribute(viewer, "/", "refine_events", PETSC_INT, &sph->refine_events));
       PetscCall(PetscViewerHDF5WriteAttribute(viewer, "/", "refine_splits", PETSC_LONG, &splits));
+      const long merges = (long)sph->refine_merges;
+      PetscCall(PetscViewerHDF5WriteAttribute(viewer, "/", "refine_merges", PETSC_LONG, &merges));
     }
   }
 
@@ -421,7 +423,7 @@ static PetscErrorCode ReadCheckpoint(SPH sph, const char file[], int trailer)
   PetscCall(ReadAttr(comm, viewer, file, "n_history", PETSC_LONG, &nh));
   if (sph->refine) {
     PetscBool has;
-    long      splits = 0;
+    long      splits = 0, merges = 0;
     PetscCall(PetscViewerHDF5HasAttribute(viewer, "/", "refine_checked", &has));
     sph->refine_checked = -1;
     sph->refine_events  = 0;
@@ -429,8 +431,11 @@ static PetscErrorCode ReadCheckpoint(SPH sph, const char file[], int trailer)
       PetscCall(ReadAttr(comm, viewer, file, "refine_checked", PETSC_INT, &sph->refine_checked));
       PetscCall(ReadAttr(comm, viewer, file, "refine_events", PETSC_INT, &sph->refine_events));
       PetscCall(ReadAttr(comm, viewer, file, "refine_splits", PETSC_LONG, &splits));
+      PetscCall(PetscViewerHDF5HasAttribute(viewer, "/", "refine_merges", &has));
+      if (has) PetscCall(ReadAttr(comm, viewer, file, "refine_merges", PETSC_LONG, &merges));
     }
     sph->refine_splits = splits;
+    sph->refine_merges = merges;
   }
   /* the header in range (a checkpoint of format <= 3 has no checksum: a damaged value shows here) */
   {

@@ -36,6 +36,7 @@
 */
 #include "../sph/sphimpl.h"
 #include "../sph/traverse.h"
+#include "../material/models.h"
 #include <algorithm>
 #include <cstring>
 
@@ -117,6 +118,8 @@ PetscErrorCode SPHRefineBodySetFromOptions_Private(SPH sph, SPHBody *b)
         if (!strcmp(sph->shapes[k].name, shape)) r->shape = k;
       PetscCheck(r->shape >= 0, comm, PETSC_ERR_ARG_WRONG, "body %s: -%srefine_shape %s is not a shape of -sph_shapes", b->name, b->prefix, shape);
     }
+    PetscCall(PetscOptionsReal("-refine_coarsen_speed", "Coarsening: a family of level-1 daughters whose every member is slower than this (and within 0.75 dp of their centroid) merges back into its mother; particles slower than twice this do not split [m/s] (0: off)", "None", r->coarsen_speed, &r->coarsen_speed, NULL));
+    PetscCheck(r->coarsen_speed >= 0, comm, PETSC_ERR_ARG_OUTOFRANGE, "body %s: -%srefine_coarsen_speed %g m/s must be >= 0", b->name, b->prefix, (double)r->coarsen_speed);
     PetscCheck(crit != SPH_REFINE_REGION || r->box_set || r->shape >= 0, comm, PETSC_ERR_ARG_WRONG, "body %s: -%srefine region needs -%srefine_box or -%srefine_shape", b->name, b->prefix, b->prefix, b->prefix);
     PetscCheck(b->kind == SPH_BODY_SOLID || (crit != SPH_REFINE_STRAIN && crit != SPH_REFINE_PLASTIC), comm, PETSC_ERR_ARG_INCOMP, "body %s: -%srefine %s is for solids (a fluid has no strain)", b->name, b->prefix, SPHRefineCriteria[crit]);
   }
@@ -243,6 +246,11 @@ static PetscBool Fires(SPH sph, PetscInt p, const PetscReal *xp, PetscInt lev)
   const PetscInt       dim = sph->dim;
 
   if (r->criterion == SPH_REFINE_NONE || lev >= r->max_level) return PETSC_FALSE;
+  if (r->coarsen_speed > 0) { /* slower than twice the coarsening speed: no split (a margin, so that a merged particle does not split again at once) */
+    PetscReal v2 = 0;
+    for (PetscInt d = 0; d < dim; d++) v2 += xp[dim + d] * xp[dim + d];
+    if (v2 < 4 * r->coarsen_speed * r->coarsen_speed) return PETSC_FALSE;
+  }
   if (r->min_spacing > 0 && SPHRefinePatternDaughterSpacing(sph->refine_pattern, LevelSpacing(sph, b, lev)) < r->min_spacing * (1 - 1e-12)) return PETSC_FALSE;
   if (r->box_set)
     for (PetscInt d = 0; d < dim; d++)
@@ -406,6 +414,223 @@ static PetscErrorCode Split(SPH sph, const std::vector<PetscInt> &mothers, Petsc
   PetscFunctionReturn(0);
 }
 
+/* Coarsening (-<body>_refine_coarsen_speed v_c): a family of level-1 daughters (the M particles with
+   one mother) merges back into the mother when every member is slower than v_c and within 0.75 dp
+   of the family's centroid (a family the flow has pulled apart stays refined); particles slower than
+   2 v_c do not split (the margin keeps a merged particle from splitting again at once). The
+   candidates of every rank are all-gathered, so each rank sees the same complete families; a
+   family is moved to the rank of its member with the smallest id (one DMSwarm migrate) and merged
+   there, its members summed in the order of their ids (the same bits on any rank count):
+     m = sum m_d (exact), x = sum m_d x_d / m (the centre of mass), v = sum m_d v_d / m (momentum),
+     rho = m / sum (m_d / rho_d) (the volumes add), stress, strain, displacement and history by
+     mass-weighted average, h = h_factor dp, id the mother's again, level 0, mother -1.
+   Deeper levels (max level > 1) are not merged: the merged particle's own mother is not kept. */
+static PetscErrorCode Coarsen(SPH sph, PetscInt64 *nmerged)
+{
+  MPI_Comm                comm = PetscObjectComm((PetscObject)sph);
+  const PetscInt          dim = sph->dim, bs = sph->bs, M = sph->refine_pattern->M;
+  PetscMPIInt             size, rank;
+  PetscInt                n;
+  PetscReal              *state;
+  PetscInt               *level, *body, *owner;
+  PetscInt64             *id, *mother;
+  struct Cand {
+    PetscInt64 mother, id, rank, body;
+  };
+  std::vector<Cand>      mine;
+  std::vector<PetscReal> minex; /* the candidates' positions, 3 each */
+
+  PetscFunctionBegin;
+  *nmerged = 0;
+  PetscCallMPI(MPI_Comm_size(comm, &size));
+  PetscCallMPI(MPI_Comm_rank(comm, &rank));
+  PetscCall(DMSwarmGetLocalSize(sph->sw, &n));
+  PetscCall(DMSwarmGetField(sph->sw, SPH_FIELD_STATE, NULL, NULL, (void **)&state));
+  PetscCall(DMSwarmGetField(sph->sw, SPH_FIELD_LEVEL, NULL, NULL, (void **)&level));
+  PetscCall(DMSwarmGetField(sph->sw, SPH_FIELD_BODY, NULL, NULL, (void **)&body));
+  PetscCall(DMSwarmGetField(sph->sw, SPH_FIELD_ID, NULL, NULL, (void **)&id));
+  PetscCall(DMSwarmGetField(sph->sw, SPH_FIELD_MOTHER, NULL, NULL, (void **)&mother));
+  for (PetscInt p = 0; p < n; p++) {
+    const PetscReal vr = sph->bodies[body[p]].refine.coarsen_speed;
+    if (vr <= 0 || level[p] != 1) continue;
+    PetscReal v2 = 0;
+    for (PetscInt d = 0; d < dim; d++) v2 += state[(size_t)p * bs + dim + d] * state[(size_t)p * bs + dim + d];
+    if (v2 < vr * vr) {
+      mine.push_back({mother[p], id[p], rank, body[p]});
+      for (PetscInt d = 0; d < 3; d++) minex.push_back(d < dim ? state[(size_t)p * bs + d] : 0.0);
+    }
+  }
+  PetscCall(DMSwarmRestoreField(sph->sw, SPH_FIELD_MOTHER, NULL, NULL, (void **)&mother));
+  PetscCall(DMSwarmRestoreField(sph->sw, SPH_FIELD_ID, NULL, NULL, (void **)&id));
+  PetscCall(DMSwarmRestoreField(sph->sw, SPH_FIELD_BODY, NULL, NULL, (void **)&body));
+  PetscCall(DMSwarmRestoreField(sph->sw, SPH_FIELD_LEVEL, NULL, NULL, (void **)&level));
+  PetscCall(DMSwarmRestoreField(sph->sw, SPH_FIELD_STATE, NULL, NULL, (void **)&state));
+
+  /* every rank: all candidates, families complete with M members at rest and still together (each
+     within 0.75 dp of their centroid: a family the flow has pulled apart stays refined) */
+  PetscMPIInt              nc = (PetscMPIInt)(4 * mine.size()), nx = (PetscMPIInt)minex.size();
+  std::vector<PetscMPIInt> counts(size), displ(size + 1, 0), xcounts(size), xdispl(size + 1, 0);
+  PetscCallMPI(MPI_Allgather(&nc, 1, MPI_INT, counts.data(), 1, MPI_INT, comm));
+  PetscCallMPI(MPI_Allgather(&nx, 1, MPI_INT, xcounts.data(), 1, MPI_INT, comm));
+  for (PetscMPIInt r = 0; r < size; r++) {
+    displ[r + 1]  = displ[r] + counts[r];
+    xdispl[r + 1] = xdispl[r] + xcounts[r];
+  }
+  if (!displ[size]) PetscFunctionReturn(0);
+  std::vector<Cand>      all(displ[size] / 4);
+  std::vector<PetscReal> allx(xdispl[size]);
+  PetscCallMPI(MPI_Allgatherv(mine.data(), nc, MPIU_INT64, all.data(), counts.data(), displ.data(), MPIU_INT64, comm));
+  PetscCallMPI(MPI_Allgatherv(minex.data(), nx, MPIU_REAL, allx.data(), xcounts.data(), xdispl.data(), MPIU_REAL, comm));
+  std::vector<size_t> ord(all.size());
+  for (size_t k = 0; k < ord.size(); k++) ord[k] = k;
+  std::sort(ord.begin(), ord.end(), [&](size_t a, size_t b) { return all[a].mother != all[b].mother ? all[a].mother < all[b].mother : all[a].id < all[b].id; });
+  {
+    std::vector<Cand>      sa(all.size());
+    std::vector<PetscReal> sx(allx.size());
+    for (size_t k = 0; k < ord.size(); k++) {
+      sa[k] = all[ord[k]];
+      for (PetscInt d = 0; d < 3; d++) sx[3 * k + d] = allx[3 * ord[k] + d];
+    }
+    all.swap(sa);
+    allx.swap(sx);
+  }
+  std::vector<std::pair<PetscInt64, PetscInt64>> target; /* (member id, rank it goes to), sorted by id */
+  std::vector<PetscInt64>                        families; /* mothers of the complete families */
+  for (size_t k = 0; k < all.size();) {
+    size_t e = k;
+    while (e < all.size() && all[e].mother == all[k].mother) e++;
+    PetscBool together = PETSC_TRUE;
+    if ((PetscInt)(e - k) == M) {
+      PetscReal c[3] = {0, 0, 0};
+      for (size_t q = k; q < e; q++)
+        for (PetscInt d = 0; d < 3; d++) c[d] += allx[3 * q + d] / M;
+      const PetscReal lim = 0.75 * sph->bodies[all[k].body].dp;
+      for (size_t q = k; q < e; q++) {
+        PetscReal r2 = 0;
+        for (PetscInt d = 0; d < 3; d++) r2 += (allx[3 * q + d] - c[d]) * (allx[3 * q + d] - c[d]);
+        if (r2 > lim * lim) together = PETSC_FALSE;
+      }
+    }
+    if ((PetscInt)(e - k) == M && together) {
+      families.push_back(all[k].mother);
+      for (size_t q = k; q < e; q++) target.push_back({all[q].id, all[k].rank}); /* the rank of the smallest id */
+    }
+    k = e;
+  }
+  if (families.empty()) PetscFunctionReturn(0);
+  std::sort(target.begin(), target.end());
+
+  /* the members to their family's rank */
+  if (size > 1) {
+    PetscInt nmove = 0, gmove;
+    PetscCall(DMSwarmGetField(sph->sw, SPH_FIELD_ID, NULL, NULL, (void **)&id));
+    PetscCall(DMSwarmGetField(sph->sw, DMSwarmField_rank, NULL, NULL, (void **)&owner));
+    for (PetscInt p = 0; p < n; p++) {
+      auto it = std::lower_bound(target.begin(), target.end(), std::make_pair(id[p], (PetscInt64)-1));
+      owner[p] = rank;
+      if (it != target.end() && it->first == id[p]) owner[p] = (PetscInt)it->second;
+      if (owner[p] != rank) nmove++;
+    }
+    PetscCall(DMSwarmRestoreField(sph->sw, DMSwarmField_rank, NULL, NULL, (void **)&owner));
+    PetscCall(DMSwarmRestoreField(sph->sw, SPH_FIELD_ID, NULL, NULL, (void **)&id));
+    PetscCall(MPIU_Allreduce(&nmove, &gmove, 1, MPIU_INT, MPI_SUM, comm));
+    if (gmove) PetscCall(DMSwarmMigrate(sph->sw, PETSC_TRUE));
+    PetscCall(DMSwarmGetLocalSize(sph->sw, &n));
+  }
+
+  /* merge the families now local, members in the order of their ids */
+  std::vector<std::pair<PetscInt64, PetscInt>> local; /* (mother, local index) of members, sorted by (mother, id) */
+  PetscCall(DMSwarmGetField(sph->sw, SPH_FIELD_ID, NULL, NULL, (void **)&id));
+  PetscCall(DMSwarmGetField(sph->sw, SPH_FIELD_MOTHER, NULL, NULL, (void **)&mother));
+  for (PetscInt p = 0; p < n; p++)
+    if (std::binary_search(target.begin(), target.end(), std::make_pair(id[p], (PetscInt64)rank))) local.push_back({mother[p], p});
+  std::sort(local.begin(), local.end(), [&](const std::pair<PetscInt64, PetscInt> &a, const std::pair<PetscInt64, PetscInt> &b) { return a.first != b.first ? a.first < b.first : id[a.second] < id[b.second]; });
+  PetscCall(DMSwarmRestoreField(sph->sw, SPH_FIELD_MOTHER, NULL, NULL, (void **)&mother));
+  PetscCall(DMSwarmRestoreField(sph->sw, SPH_FIELD_ID, NULL, NULL, (void **)&id));
+  PetscCheck(local.size() % M == 0, PETSC_COMM_SELF, PETSC_ERR_PLIB, "coarsening: %zu members of families of %" PetscInt_FMT " on rank %d", local.size(), M, (int)rank);
+  const size_t            nf = local.size() / M;
+  std::vector<PetscReal>  fst(nf * bs, 0.0), fmass(nf, 0.0), fh(nf);
+  std::vector<PetscInt64> fid(nf);
+  std::vector<PetscInt>   fbody(nf), members;
+  {
+    PetscReal *mass;
+    PetscCall(DMSwarmGetField(sph->sw, SPH_FIELD_STATE, NULL, NULL, (void **)&state));
+    PetscCall(DMSwarmGetField(sph->sw, SPH_FIELD_MASS, NULL, NULL, (void **)&mass));
+    PetscCall(DMSwarmGetField(sph->sw, SPH_FIELD_BODY, NULL, NULL, (void **)&body));
+    for (size_t f = 0; f < nf; f++) {
+      PetscReal *u = fst.data() + f * bs, vol = 0;
+      for (PetscInt d = 0; d < M; d++) {
+        const PetscInt   p  = local[f * M + d].second;
+        const PetscReal *up = state + (size_t)p * bs, m = mass[p];
+        members.push_back(p);
+        fmass[f] += m;
+        vol += m / up[2 * dim];
+        for (PetscInt k = 0; k < bs; k++)
+          if (k != 2 * dim) u[k] += m * up[k];
+      }
+      for (PetscInt k = 0; k < bs; k++)
+        if (k != 2 * dim) u[k] /= fmass[f];
+      u[2 * dim] = fmass[f] / vol;
+      const PetscInt p0 = local[f * M].second;
+      fbody[f]          = body[p0];
+      fid[f]            = local[f * M].first;
+      fh[f]             = SPHRefineLevelH_Private(sph, &sph->bodies[body[p0]], 0);
+    }
+    PetscCall(DMSwarmRestoreField(sph->sw, SPH_FIELD_BODY, NULL, NULL, (void **)&body));
+    PetscCall(DMSwarmRestoreField(sph->sw, SPH_FIELD_MASS, NULL, NULL, (void **)&mass));
+    PetscCall(DMSwarmRestoreField(sph->sw, SPH_FIELD_STATE, NULL, NULL, (void **)&state));
+  }
+  if (sph->has_solid) /* the averaged stress inside the yield surface (convex: it already is, up to round-off) */
+    for (size_t f = 0; f < nf; f++)
+      if (sph->bparams[fbody[f]].kind == SPH_BODY_SOLID) gsph::material::Return(&sph->bparams[fbody[f]], fst.data() + f * bs + SPH_SOFF(dim), fst.data() + f * bs + SPH_HOFF(dim));
+  PetscInt nkeep;
+  PetscCall(SPHRemoveParticles(sph, (PetscInt)members.size(), members.data()));
+  PetscCall(DMSwarmGetLocalSize(sph->sw, &nkeep));
+  PetscCall(DMSwarmSetLocalSizes(sph->sw, nkeep + (PetscInt)nf, -1));
+  {
+    PetscReal *mass, *h;
+    PetscCall(DMSwarmGetField(sph->sw, SPH_FIELD_STATE, NULL, NULL, (void **)&state));
+    PetscCall(DMSwarmGetField(sph->sw, SPH_FIELD_MASS, NULL, NULL, (void **)&mass));
+    PetscCall(DMSwarmGetField(sph->sw, SPH_FIELD_H, NULL, NULL, (void **)&h));
+    PetscCall(DMSwarmGetField(sph->sw, SPH_FIELD_ID, NULL, NULL, (void **)&id));
+    PetscCall(DMSwarmGetField(sph->sw, SPH_FIELD_BODY, NULL, NULL, (void **)&body));
+    PetscCall(DMSwarmGetField(sph->sw, SPH_FIELD_LEVEL, NULL, NULL, (void **)&level));
+    PetscCall(DMSwarmGetField(sph->sw, SPH_FIELD_MOTHER, NULL, NULL, (void **)&mother));
+    PetscCall(DMSwarmGetField(sph->sw, DMSwarmField_rank, NULL, NULL, (void **)&owner));
+    for (size_t f = 0; f < nf; f++) {
+      const size_t p = (size_t)nkeep + f;
+      std::copy(fst.data() + f * bs, fst.data() + (f + 1) * bs, state + p * bs);
+      mass[p]   = fmass[f];
+      h[p]      = fh[f];
+      id[p]     = fid[f];
+      body[p]   = fbody[f];
+      level[p]  = 0;
+      mother[p] = -1;
+      owner[p]  = rank;
+    }
+    PetscCall(DMSwarmRestoreField(sph->sw, DMSwarmField_rank, NULL, NULL, (void **)&owner));
+    PetscCall(DMSwarmRestoreField(sph->sw, SPH_FIELD_MOTHER, NULL, NULL, (void **)&mother));
+    PetscCall(DMSwarmRestoreField(sph->sw, SPH_FIELD_LEVEL, NULL, NULL, (void **)&level));
+    PetscCall(DMSwarmRestoreField(sph->sw, SPH_FIELD_BODY, NULL, NULL, (void **)&body));
+    PetscCall(DMSwarmRestoreField(sph->sw, SPH_FIELD_ID, NULL, NULL, (void **)&id));
+    PetscCall(DMSwarmRestoreField(sph->sw, SPH_FIELD_H, NULL, NULL, (void **)&h));
+    PetscCall(DMSwarmRestoreField(sph->sw, SPH_FIELD_MASS, NULL, NULL, (void **)&mass));
+    PetscCall(DMSwarmRestoreField(sph->sw, SPH_FIELD_STATE, NULL, NULL, (void **)&state));
+  }
+  /* a probe on a merged daughter follows the merged particle */
+  if (sph->probe_set)
+    for (const Cand &c : all)
+      if (c.id == sph->probe_id && std::binary_search(families.begin(), families.end(), c.mother)) sph->probe_id = c.mother;
+  *nmerged = (PetscInt64)families.size();
+  sph->refine_merges += *nmerged;
+  sph->rebuild  = PETSC_TRUE;
+  sph->prepared = PETSC_FALSE;
+  PetscCall(PetscInfo(sph, "step %" PetscInt_FMT ": merged %zu families of daughters back\n", sph->step, families.size()));
+  PetscFunctionReturn(0);
+}
+
+/* The check of a step: coarsening first, then splitting; *nsplit the particles split or families
+   merged over all ranks (nonzero: the caller rebuilds). */
 PetscErrorCode SPHRefineApply_Private(SPH sph, PetscInt64 *nsplit)
 {
   const PetscInt        bs = sph->bs, n = sph->nown;
@@ -415,6 +640,16 @@ PetscErrorCode SPHRefineApply_Private(SPH sph, PetscInt64 *nsplit)
   PetscFunctionBegin;
   *nsplit = 0;
   if (!sph->refine || sph->step % sph->refine_interval) PetscFunctionReturn(0);
+  {
+    PetscBool  coarsen = PETSC_FALSE;
+    PetscInt64 nmerged = 0;
+    for (PetscInt b = 0; b < sph->nbodies; b++) coarsen = (PetscBool)(coarsen || sph->bodies[b].refine.coarsen_speed > 0);
+    if (coarsen) PetscCall(Coarsen(sph, &nmerged));
+    if (nmerged) { /* the particles moved: the split check waits for the next step's rebuilt lists */
+      *nsplit = nmerged;
+      PetscFunctionReturn(0);
+    }
+  }
   {
     PetscBool vg = PETSC_FALSE;
     for (PetscInt b = 0; b < sph->nbodies; b++) vg = (PetscBool)(vg || sph->bodies[b].refine.criterion == SPH_REFINE_VELOCITY_GRADIENT);

@@ -586,7 +586,7 @@ PetscErrorCode SPHView(SPH sph, PetscViewer viewer)
   if (sph->setupcalled) {
     PetscCall(SPHGetNumberOfParticles(sph, &nl, &ng));
     PetscCall(PetscViewerASCIIPrintf(viewer, "particles: %" PetscInt_FMT ", cell grid %" PetscInt_FMT " x %" PetscInt_FMT " x %" PetscInt_FMT " of %g m\n", ng, sph->part.nc[0], sph->part.nc[1], sph->part.nc[2], (double)sph->part.cs));
-    if (sph->refine) PetscCall(PetscViewerASCIIPrintf(viewer, "dynamic refinement: pattern %s (%" PetscInt_FMT " daughters), epsilon %g, alpha %g, every %" PetscInt_FMT " step(s); %" PetscInt64_FMT " particles split so far\n", sph->refine_pattern->name, sph->refine_pattern->M, (double)sph->refine_eps, (double)sph->refine_alpha, sph->refine_interval, sph->refine_splits));
+    if (sph->refine) PetscCall(PetscViewerASCIIPrintf(viewer, "dynamic refinement: pattern %s (%" PetscInt_FMT " daughters), epsilon %g, alpha %g, every %" PetscInt_FMT " step(s); %" PetscInt64_FMT " particles split and %" PetscInt64_FMT " families merged so far\n", sph->refine_pattern->name, sph->refine_pattern->M, (double)sph->refine_eps, (double)sph->refine_alpha, sph->refine_interval, sph->refine_splits, sph->refine_merges));
     if (sph->periodic[0] || sph->periodic[1] || sph->periodic[2]) {
       PetscCall(PetscViewerASCIIPrintf(viewer, "periodic:"));
       for (PetscInt d = 0; d < sph->dim; d++)

@@ -73,6 +73,7 @@ typedef struct {
   PetscBool box_set;         /* region: the box */
   PetscReal box_lo[3], box_hi[3];
   PetscInt  shape;           /* region: a cutting shape of -sph_shapes (-1: none) */
+  PetscReal coarsen_speed;   /* coarsening: a family of daughters slower than this merges back [m/s] (0: off) */
 } SPHBodyRefine;
 
 /* A body: a set of particles created from a shape, with its own option prefix "<name>_". The same
@@ -241,6 +242,7 @@ struct _p_SPH {
   PetscInt  refine_checked;    /* the step whose check is done (-1: none; checkpointed) */
   PetscInt64 refine_splits;    /* particles split so far */
   PetscInt  refine_events;     /* steps at which some particle was split */
+  PetscInt64 refine_merges;    /* families of daughters merged back (coarsening) */
   std::vector<PetscReal> Gv;   /* owned: |grad v| of the velocity-gradient criterion */
 
   /* monitors */

@@ -191,6 +191,43 @@ def test_density_at_mother(eps, alpha):
     assert abs(change[2]) < 0.01
 
 
+def test_coarsen_restores_mother():
+    """Coarsening: daughters split from a block at rest merge back at the next check (every member
+    slower than -<body>_refine_coarsen_speed, the family together): the mother's id, mass and h
+    exactly, her position to round-off (the daughters' centroid), the volume-preserving density,
+    the mass-weighted stress; mass and momentum exactly over all."""
+    dp = 0.01
+    s = gsph.Solver(options=block(2, {"soil_velocity": "0,0", "soil_refine_coarsen_speed": 0.05, "sph_gravity": "0,-9.81"}, dp=dp))
+    s.setup()
+    a = snapshot(s)
+    pick = interior(a, 2, dp, 2)
+    s.refine_particles(pick)
+    b = snapshot(s)
+    assert np.count_nonzero(b["level"][:, 0]) == 4 * len(pick)
+    s.step()  # the split stood for step 0's check: step 1's, at the start of the next step, merges
+    s.step()
+    c = snapshot(s)
+    assert np.count_nonzero(c["level"][:, 0]) == 0, "every family at rest merged back"
+    assert math.fsum(c["mass"][:, 0]) == math.fsum(a["mass"][:, 0])
+    oa, oc = np.argsort(a["id"]), np.argsort(c["id"])
+    assert np.array_equal(a["id"][oa], c["id"][oc])
+    assert np.array_equal(a["mass"][oa], c["mass"][oc]) and np.array_equal(a["h"][oa], c["h"][oc])
+    # two steps from rest: every particle, merged or not, within 1e-3 dp of where it (or its mother) was
+    # (a merged particle away from its mother's place would be off by ~eps dp)
+    assert np.max(np.abs(c["position"][oc] - a["position"][oa])) < 1e-3 * dp
+    # against the same two steps without the split: the stress of the merged particles
+    s0 = gsph.Solver(options=block(2, {"soil_velocity": "0,0", "soil_refine_coarsen_speed": 0.05, "sph_gravity": "0,-9.81"}, dp=dp))
+    s0.setup()
+    s0.step()
+    s0.step()
+    c0 = snapshot(s0)
+    o0 = np.argsort(c0["id"])
+    merged = np.isin(c["id"][oc], a["id"][pick])
+    dsig = np.max(np.abs(c["stress"][oc][merged] - c0["stress"][o0][merged]))
+    print("split and merged back: stress within %.3g Pa of the run without (rho g H = %.3g Pa)" % (dsig, 2000 * 9.81 * 0.1))
+    assert dsig < 0.02 * 2000 * 9.81 * 0.1  # 2% of the largest geostatic stress
+
+
 def test_refine_refused():
     """Walls do not split; a case without refinement refuses the call; bad indices are named."""
     o = block(2)

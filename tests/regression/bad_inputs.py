@@ -285,6 +285,7 @@ def cases(A, d, ck, case):
         (a + ["-bars_refine", "region", "-bars_refine_shape", "nothing"], "-bars_refine_shape nothing is not a shape of -sph_shapes"),
         (a + ["-bars_refine", "plastic_strain", "-bars_refine_threshold", "0.1", "-bars_material", "elastic", "-sph_options_strict", "0"], "-bars_refine plastic_strain, but its material elastic has no plastic strain"),
         (c + ["-water_refine", "strain", "-water_refine_threshold", "0.1"], "-water_refine strain is for solids"),
+        (ar + ["-bars_refine_coarsen_speed", "-0.01"], "-bars_refine_coarsen_speed -0.01 m/s must be >= 0"),
     ]:
         add(args, want)
 

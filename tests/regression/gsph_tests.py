@@ -941,8 +941,10 @@ def test_refine():
     (b) plastic strain: at every output no unsplit particle exceeds the threshold (the check runs
         before the output), the level never exceeds the maximum, and the summary counts the splits;
     (c) 1, 2 and 3 ranks split the same particles: the same ids, levels and mothers, positions to
-        round-off, and the partition's work per rank stays balanced as the refined region grows; (d) a restart of the refined run from a checkpoint equals the uninterrupted run bit
-        for bit on 2 ranks."""
+        round-off, and the partition's work per rank stays balanced as the refined region grows;
+    (d) a restart of the refined run from a checkpoint equals the uninterrupted run bit for bit on
+        2 ranks; (e) coarsening merges families at rest back into their mothers (their lattice ids,
+        mass exact), the same families on 1 and 2 ranks."""
     import math
     dp = 0.004
     m0 = 2650.0 * dp * dp
@@ -1021,6 +1023,31 @@ def test_refine():
         if dx > 1e-9 or abs(t - t0) > 1e-12 * t0:
             fail("%d ranks: positions differ from 1 rank beyond round-off (%.3e m)" % (r, dx))
     print("plastic strain > %g: %d particles split by t = %.3g s into %d daughters; no unsplit particle above it at any output" % (thr, np.count_nonzero(lev0) // 4, t0, np.count_nonzero(lev0)))
+
+    # (e) coarsening: families at rest merge back, the same on 1 and 2 ranks
+    co = {}
+    for r in (1, 2):
+        d = fresh("refine_coarsen_%d" % r)
+        run(case("aluminium_bars_refined2d.yaml") + ["-sph_end_time", "0.4", "-sph_output_interval", "0.4", "-sph_output_format", "hdf5", "-sph_monitor", "0",
+                                                   "-bars_refine_coarsen_speed", "0.05", "-sph_output_dir", d, "-sph_summary", os.path.join(d, "summary.json")], ranks=r)
+        co[r] = (refine_fields(last_h5(d)), summary(os.path.join(d, "summary.json"))["refinement"])
+    (ids, x, m, lev, mot, ep, body, t), rf = co[1]
+    bars = body == 0
+    if rf["merges"] < 5:
+        fail("coarsening: only %d families merged by t = 0.4 s" % rf["merges"])
+    if np.count_nonzero(lev == 1) != 4 * (rf["splits"] - rf["merges"]) or np.any(m[bars & (lev == 0)] != m0) or np.any(m[bars & (lev == 1)] != m0 / 4):
+        fail("coarsening: the levels or masses do not add up (%s)" % rf)
+    if math.fsum(m[bars]) != mass_total:
+        fail("coarsening: the bars' mass %.17g differs from %.17g" % (math.fsum(m[bars]), mass_total))
+    if np.any(mot[lev == 0] != -1) or np.any(ids[bars & (lev == 0)] >= 1250):
+        fail("coarsening: a merged particle did not get its mother's lattice id back")
+    (ids2, x2, m2, lev2, mot2, _, _, t2), rf2 = co[2]
+    if not (np.array_equal(ids, ids2) and np.array_equal(lev, lev2) and np.array_equal(m, m2)) or rf2 != rf:
+        fail("coarsening: 2 ranks merged other families than 1 rank")
+    dx = np.max(np.abs(x - x2))
+    if dx > 1e-8:
+        fail("coarsening: 2 ranks' positions differ from 1 rank's by %.3e m" % dx)
+    print("coarsening (families slower than 0.05 m/s): %d splits, %d merges by t = 0.4 s, mass exact, merged particles back at their lattice ids; 2 ranks the same ids and levels, max |dx| %.2e m" % (rf["splits"], rf["merges"], dx))
 
     # (d) restart on 2 ranks
     common = base + ["-sph_end_time", "1", "-sph_max_steps", "900", "-sph_output_interval", "10", "-bars_refine", "plastic_strain", "-bars_refine_threshold", str(thr)]
