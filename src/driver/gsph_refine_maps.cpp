@@ -35,7 +35,8 @@ static PetscErrorCode Run(void)
   SPHRefineMapSpec         s;
   SPHRefineMap             m;
   char                     out[PETSC_MAX_PATH_LEN] = "refine_map.csv";
-  PetscInt                 hx = 0, ne = 2, na = 2, nn = 2, nkernel;
+  PetscInt                 hx = -1, ne = 2, na = 2, nn = 2, nkernel;
+  char                     hxname[32] = "parent";
   const char             **kernels;
   const SPHRefinePattern  *pat;
   PetscBool                help_given, strict = PETSC_TRUE, known = PETSC_FALSE, eset, aset, nset;
@@ -49,7 +50,9 @@ static PetscErrorCode Run(void)
   PetscCall(PetscOptionsString("-pattern", "Refinement pattern (SPHRefinePatternGetNames)", "SPHRefineMapCompute", s.pattern, s.pattern, sizeof(s.pattern), NULL));
   PetscCall(PetscOptionsInt("-dim", "Dimension, 2 or 3", "SPHRefineMapCompute", s.dim, &s.dim, NULL));
   PetscCall(PetscOptionsReal("-ra", "Mother's smoothing length over spacing h_p/d_ref [-]", "SPHRefineMapCompute", s.ra, &s.ra, NULL));
-  PetscCall(PetscOptionsEList("-hx", "Smoothing length of the field point: parent h(x) = h_p, daughter h(x) = alpha h_p", "SPHRefineMapCompute", hxs, 2, hxs[hx], &hx, NULL));
+  /* a string, not PetscOptionsEList: PETSc 3.18's PetscOptionsGetEList overflows its message buffer
+     by a byte for lists whose longest name is not the first (src/sph/options.h) */
+  PetscCall(PetscOptionsString("-hx", "Smoothing length of the field point: parent h(x) = h_p, daughter h(x) = alpha h_p", "SPHRefineMapCompute", hxname, hxname, sizeof(hxname), NULL));
   PetscCall(PetscOptionsReal("-ij", "Distance of the neighbour mothers over d_ref in the stability conditions [-]", "SPHRefineStabilityKernel", s.ij, &s.ij, NULL));
   PetscCall(PetscOptionsRealArray("-eps_range", "Range of the separation eps, lower,upper inside (0, 1) [-]", "SPHRefineMapCompute", s.eps, &ne, &eset));
   PetscCall(PetscOptionsRealArray("-alpha_range", "Range of the smoothing ratio alpha, lower,upper inside (0, 1) [-]", "SPHRefineMapCompute", s.alpha, &na, &aset));
@@ -60,6 +63,12 @@ static PetscErrorCode Run(void)
   PetscOptionsEnd();
   PetscCall(PetscOptionsHasHelp(NULL, &help_given));
   if (help_given) PetscFunctionReturn(0);
+  for (PetscInt k = 0; k < 2; k++) {
+    PetscBool same;
+    PetscCall(PetscStrcmp(hxname, hxs[k], &same));
+    if (same) hx = k;
+  }
+  PetscCheck(hx >= 0, PETSC_COMM_WORLD, PETSC_ERR_ARG_UNKNOWN_TYPE, "-hx %s is not one of parent, daughter", hxname);
   s.hdaughter = hx ? PETSC_TRUE : PETSC_FALSE;
 
   PetscCall(SPHKernelGetTypes(&nkernel, &kernels));
