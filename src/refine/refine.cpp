@@ -273,6 +273,54 @@ static PetscBool Fires(SPH sph, PetscInt p, const PetscReal *xp, PetscInt lev)
   }
 }
 
+/* Replace particles: the owned particles remove[] out (SPHRemoveParticles' compaction), n new ones
+   appended with the given state blocks, masses, h, ids, bodies, levels and mothers (owned here). */
+static PetscErrorCode ReplaceParticles(SPH sph, const std::vector<PetscInt> &remove, size_t n, const PetscReal *st, const PetscReal *m, const PetscReal *hh, const PetscInt64 *ids, const PetscInt *bodies, const PetscInt *levels, const PetscInt64 *mothers)
+{
+  const PetscInt bs = sph->bs;
+  PetscInt       nkeep;
+  PetscMPIInt    rank;
+  PetscReal     *state, *mass, *h;
+  PetscInt      *body, *owner, *level;
+  PetscInt64    *id, *mother;
+
+  PetscFunctionBegin;
+  PetscCallMPI(MPI_Comm_rank(PetscObjectComm((PetscObject)sph), &rank));
+  PetscCall(SPHRemoveParticles(sph, (PetscInt)remove.size(), remove.data()));
+  PetscCall(DMSwarmGetLocalSize(sph->sw, &nkeep));
+  PetscCall(DMSwarmSetLocalSizes(sph->sw, nkeep + (PetscInt)n, -1));
+  PetscCall(DMSwarmGetField(sph->sw, SPH_FIELD_STATE, NULL, NULL, (void **)&state));
+  PetscCall(DMSwarmGetField(sph->sw, SPH_FIELD_MASS, NULL, NULL, (void **)&mass));
+  PetscCall(DMSwarmGetField(sph->sw, SPH_FIELD_H, NULL, NULL, (void **)&h));
+  PetscCall(DMSwarmGetField(sph->sw, SPH_FIELD_ID, NULL, NULL, (void **)&id));
+  PetscCall(DMSwarmGetField(sph->sw, SPH_FIELD_BODY, NULL, NULL, (void **)&body));
+  PetscCall(DMSwarmGetField(sph->sw, SPH_FIELD_LEVEL, NULL, NULL, (void **)&level));
+  PetscCall(DMSwarmGetField(sph->sw, SPH_FIELD_MOTHER, NULL, NULL, (void **)&mother));
+  PetscCall(DMSwarmGetField(sph->sw, DMSwarmField_rank, NULL, NULL, (void **)&owner));
+  for (size_t q = 0; q < n; q++) {
+    const size_t p = (size_t)nkeep + q;
+    std::copy(st + q * bs, st + (q + 1) * bs, state + p * bs);
+    mass[p]   = m[q];
+    h[p]      = hh[q];
+    id[p]     = ids[q];
+    body[p]   = bodies[q];
+    level[p]  = levels[q];
+    mother[p] = mothers[q];
+    owner[p]  = rank;
+  }
+  PetscCall(DMSwarmRestoreField(sph->sw, DMSwarmField_rank, NULL, NULL, (void **)&owner));
+  PetscCall(DMSwarmRestoreField(sph->sw, SPH_FIELD_MOTHER, NULL, NULL, (void **)&mother));
+  PetscCall(DMSwarmRestoreField(sph->sw, SPH_FIELD_LEVEL, NULL, NULL, (void **)&level));
+  PetscCall(DMSwarmRestoreField(sph->sw, SPH_FIELD_BODY, NULL, NULL, (void **)&body));
+  PetscCall(DMSwarmRestoreField(sph->sw, SPH_FIELD_ID, NULL, NULL, (void **)&id));
+  PetscCall(DMSwarmRestoreField(sph->sw, SPH_FIELD_H, NULL, NULL, (void **)&h));
+  PetscCall(DMSwarmRestoreField(sph->sw, SPH_FIELD_MASS, NULL, NULL, (void **)&mass));
+  PetscCall(DMSwarmRestoreField(sph->sw, SPH_FIELD_STATE, NULL, NULL, (void **)&state));
+  sph->rebuild  = PETSC_TRUE;
+  sph->prepared = PETSC_FALSE;
+  PetscFunctionReturn(0);
+}
+
 /* Split the owned particles mothers[] (collective; the halo and the lists valid for the current
    state); *nsplit the number split over all ranks. */
 static PetscErrorCode Split(SPH sph, const std::vector<PetscInt> &mothers, PetscInt64 *nsplit)
@@ -282,7 +330,7 @@ static PetscErrorCode Split(SPH sph, const std::vector<PetscInt> &mothers, Petsc
   const SPHRefinePattern *pat = sph->refine_pattern;
   const PetscInt          M   = pat->M;
   PetscInt               *level;
-  PetscInt64             *id, *mother;
+  PetscInt64             *id;
   PetscMPIInt             size, rank;
 
   PetscFunctionBegin;
@@ -369,47 +417,11 @@ static PetscErrorCode Split(SPH sph, const std::vector<PetscInt> &mothers, Petsc
   if (sph->probe_set && std::binary_search(all.begin(), all.end(), sph->probe_id)) sph->probe_id = sph->next_id + M * order(sph->probe_id);
 
   /* the mothers out, the daughters in at the end */
-  PetscInt nkeep;
-  PetscCall(SPHRemoveParticles(sph, nm, mothers.data()));
-  PetscCall(DMSwarmGetLocalSize(sph->sw, &nkeep));
-  PetscCall(DMSwarmSetLocalSizes(sph->sw, nkeep + (PetscInt)nd, -1));
-  {
-    PetscReal *state, *mass, *h;
-    PetscInt  *body, *owner;
-    PetscCall(DMSwarmGetField(sph->sw, SPH_FIELD_STATE, NULL, NULL, (void **)&state));
-    PetscCall(DMSwarmGetField(sph->sw, SPH_FIELD_MASS, NULL, NULL, (void **)&mass));
-    PetscCall(DMSwarmGetField(sph->sw, SPH_FIELD_H, NULL, NULL, (void **)&h));
-    PetscCall(DMSwarmGetField(sph->sw, SPH_FIELD_ID, NULL, NULL, (void **)&id));
-    PetscCall(DMSwarmGetField(sph->sw, SPH_FIELD_BODY, NULL, NULL, (void **)&body));
-    PetscCall(DMSwarmGetField(sph->sw, SPH_FIELD_LEVEL, NULL, NULL, (void **)&level));
-    PetscCall(DMSwarmGetField(sph->sw, SPH_FIELD_MOTHER, NULL, NULL, (void **)&mother));
-    PetscCall(DMSwarmGetField(sph->sw, DMSwarmField_rank, NULL, NULL, (void **)&owner));
-    for (size_t q = 0; q < nd; q++) {
-      const size_t p = (size_t)nkeep + q;
-      std::copy(dst.data() + q * bs, dst.data() + (q + 1) * bs, state + p * bs);
-      mass[p]   = dmass[q];
-      h[p]      = dh[q];
-      id[p]     = did[q];
-      body[p]   = dbody[q];
-      level[p]  = dlevel[q];
-      mother[p] = dmother[q];
-      owner[p]  = rank;
-    }
-    PetscCall(DMSwarmRestoreField(sph->sw, DMSwarmField_rank, NULL, NULL, (void **)&owner));
-    PetscCall(DMSwarmRestoreField(sph->sw, SPH_FIELD_MOTHER, NULL, NULL, (void **)&mother));
-    PetscCall(DMSwarmRestoreField(sph->sw, SPH_FIELD_LEVEL, NULL, NULL, (void **)&level));
-    PetscCall(DMSwarmRestoreField(sph->sw, SPH_FIELD_BODY, NULL, NULL, (void **)&body));
-    PetscCall(DMSwarmRestoreField(sph->sw, SPH_FIELD_ID, NULL, NULL, (void **)&id));
-    PetscCall(DMSwarmRestoreField(sph->sw, SPH_FIELD_H, NULL, NULL, (void **)&h));
-    PetscCall(DMSwarmRestoreField(sph->sw, SPH_FIELD_MASS, NULL, NULL, (void **)&mass));
-    PetscCall(DMSwarmRestoreField(sph->sw, SPH_FIELD_STATE, NULL, NULL, (void **)&state));
-  }
+  PetscCall(ReplaceParticles(sph, mothers, nd, dst.data(), dmass.data(), dh.data(), did.data(), dbody.data(), dlevel.data(), dmother.data()));
   sph->next_id += M * total;
   sph->refine_splits += total;
   sph->refine_events++;
-  sph->rebuild  = PETSC_TRUE;
-  sph->prepared = PETSC_FALSE;
-  *nsplit       = total;
+  *nsplit = total;
   PetscCall(PetscInfo(sph, "step %" PetscInt_FMT ": split %" PetscInt64_FMT " particles into %" PetscInt_FMT " each\n", sph->step, total, M));
   PetscFunctionReturn(0);
 }
@@ -583,39 +595,10 @@ static PetscErrorCode Coarsen(SPH sph, PetscInt64 *nmerged)
   if (sph->has_solid) /* the averaged stress inside the yield surface (convex: it already is, up to round-off) */
     for (size_t f = 0; f < nf; f++)
       if (sph->bparams[fbody[f]].kind == SPH_BODY_SOLID) gsph::material::Return(&sph->bparams[fbody[f]], fst.data() + f * bs + SPH_SOFF(dim), fst.data() + f * bs + SPH_HOFF(dim));
-  PetscInt nkeep;
-  PetscCall(SPHRemoveParticles(sph, (PetscInt)members.size(), members.data()));
-  PetscCall(DMSwarmGetLocalSize(sph->sw, &nkeep));
-  PetscCall(DMSwarmSetLocalSizes(sph->sw, nkeep + (PetscInt)nf, -1));
   {
-    PetscReal *mass, *h;
-    PetscCall(DMSwarmGetField(sph->sw, SPH_FIELD_STATE, NULL, NULL, (void **)&state));
-    PetscCall(DMSwarmGetField(sph->sw, SPH_FIELD_MASS, NULL, NULL, (void **)&mass));
-    PetscCall(DMSwarmGetField(sph->sw, SPH_FIELD_H, NULL, NULL, (void **)&h));
-    PetscCall(DMSwarmGetField(sph->sw, SPH_FIELD_ID, NULL, NULL, (void **)&id));
-    PetscCall(DMSwarmGetField(sph->sw, SPH_FIELD_BODY, NULL, NULL, (void **)&body));
-    PetscCall(DMSwarmGetField(sph->sw, SPH_FIELD_LEVEL, NULL, NULL, (void **)&level));
-    PetscCall(DMSwarmGetField(sph->sw, SPH_FIELD_MOTHER, NULL, NULL, (void **)&mother));
-    PetscCall(DMSwarmGetField(sph->sw, DMSwarmField_rank, NULL, NULL, (void **)&owner));
-    for (size_t f = 0; f < nf; f++) {
-      const size_t p = (size_t)nkeep + f;
-      std::copy(fst.data() + f * bs, fst.data() + (f + 1) * bs, state + p * bs);
-      mass[p]   = fmass[f];
-      h[p]      = fh[f];
-      id[p]     = fid[f];
-      body[p]   = fbody[f];
-      level[p]  = 0;
-      mother[p] = -1;
-      owner[p]  = rank;
-    }
-    PetscCall(DMSwarmRestoreField(sph->sw, DMSwarmField_rank, NULL, NULL, (void **)&owner));
-    PetscCall(DMSwarmRestoreField(sph->sw, SPH_FIELD_MOTHER, NULL, NULL, (void **)&mother));
-    PetscCall(DMSwarmRestoreField(sph->sw, SPH_FIELD_LEVEL, NULL, NULL, (void **)&level));
-    PetscCall(DMSwarmRestoreField(sph->sw, SPH_FIELD_BODY, NULL, NULL, (void **)&body));
-    PetscCall(DMSwarmRestoreField(sph->sw, SPH_FIELD_ID, NULL, NULL, (void **)&id));
-    PetscCall(DMSwarmRestoreField(sph->sw, SPH_FIELD_H, NULL, NULL, (void **)&h));
-    PetscCall(DMSwarmRestoreField(sph->sw, SPH_FIELD_MASS, NULL, NULL, (void **)&mass));
-    PetscCall(DMSwarmRestoreField(sph->sw, SPH_FIELD_STATE, NULL, NULL, (void **)&state));
+    const std::vector<PetscInt>   zero(nf, 0);
+    const std::vector<PetscInt64> none(nf, -1);
+    PetscCall(ReplaceParticles(sph, members, nf, fst.data(), fmass.data(), fh.data(), fid.data(), fbody.data(), zero.data(), none.data()));
   }
   /* a probe on a merged daughter follows the merged particle */
   if (sph->probe_set)
@@ -623,8 +606,6 @@ static PetscErrorCode Coarsen(SPH sph, PetscInt64 *nmerged)
       if (c.id == sph->probe_id && std::binary_search(families.begin(), families.end(), c.mother)) sph->probe_id = c.mother;
   *nmerged = (PetscInt64)families.size();
   sph->refine_merges += *nmerged;
-  sph->rebuild  = PETSC_TRUE;
-  sph->prepared = PETSC_FALSE;
   PetscCall(PetscInfo(sph, "step %" PetscInt_FMT ": merged %zu families of daughters back\n", sph->step, families.size()));
   PetscFunctionReturn(0);
 }
