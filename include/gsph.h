@@ -115,6 +115,9 @@ PETSC_EXTERN PetscErrorCode SPHComputeSolidStructure(SPH, PetscReal *, PetscInt 
    samples (t, u_x, u_y, u_z) of its displacement from its set-up position: one after set-up and one
    per step. data is owned by the solver. */
 PETSC_EXTERN PetscErrorCode SPHGetProbe(SPH, PetscInt64 *, PetscReal[3], PetscInt *, const PetscReal **);
+/* SPHGetBodyForce(sph, name, force, moment): the force [N; 2D: per metre] and moment [N m] the
+   material exerted on the wall body name in the last step (about its -<name>_rotation_centre). */
+PETSC_EXTERN PetscErrorCode SPHGetBodyForce(SPH, const char[], PetscReal[3], PetscReal[3]);
 
 /* History recorded at every output time (SPHWriteOutput, -sph_output_interval): n records of
    record values (t, kinetic energy, potential energy, surge front, failure-line angle in degrees

@@ -22,7 +22,7 @@ if(GSPH_SANITIZE)
 else()
   set(GSPH_REGRESSION_TESTS dambreak2d hydrostatic collapse2d collapse2d_mohrcoulomb soil_collapse2d soil_at_rest shapes soil_collapse_2d3d elastic_beam3d elastic_beam2d
       oscillating_plate oscillating_plate3d vertical_cut cohesive_collapse periodic infinite_slope slope_fos slope3d
-      refine parallel_equivalence restart crash_safety output viewers malloc_dump bad_input arguments examples ts_types default_case help)
+      refine body_force rigid_motion parallel_equivalence restart crash_safety output viewers malloc_dump bad_input arguments examples ts_types default_case help)
 endif()
 foreach(t ${GSPH_REGRESSION_TESTS})
   add_test(NAME regression_${t} COMMAND ${GSPH_PYTHON} ${PROJECT_SOURCE_DIR}/tests/regression/gsph_tests.py ${GSPH_TEST_ARGS} ${t})
@@ -38,7 +38,7 @@ endif()
 
 # The Python module and the Python tools (tests/python, pytest from Debian): each file one test.
 if(GSPH_BUILD_PYTHON AND NOT GSPH_SANITIZE)
-  foreach(t solver mpi schema plots refine)
+  foreach(t solver mpi schema plots refine rigid)
     add_test(NAME python_${t} COMMAND ${GSPH_PYTHON} -m pytest -q -p no:cacheprovider --basetemp=${PROJECT_BINARY_DIR}/tests/pytest_${t}
              ${PROJECT_SOURCE_DIR}/tests/python/test_${t}.py)
     set_tests_properties(python_${t} PROPERTIES TIMEOUT 900 ENVIRONMENT

@@ -331,6 +331,11 @@ class Solver:
         equivalent plastic strain above the threshold (row_z, row_x; NaN where none), angle_deg."""
         return self._c.failure_line(float(dx), float(plastic_strain))
 
+    def body_force(self, body):
+        """The force [N; 2D: per metre] and moment [N m] the material exerted on the wall body in the
+        last step (SPHGetBodyForce), the moment about its -<body>_rotation_centre: dict force, moment."""
+        return self._c.body_force(str(body))
+
     def probe(self):
         """The probe of -sph_probe (SPHGetProbe): id, x0, time, displacement (n x 3); None without one."""
         return self._c.probe()

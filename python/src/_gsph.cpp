@@ -295,6 +295,15 @@ public:
     return r;
   }
 
+  py::dict BodyForce(const std::string &name)
+  {
+    PetscReal f[3], m[3];
+    Call([&] { return SPHGetBodyForce(sph_, name.c_str(), f, m); });
+    py::dict r;
+    r["force"] = std::vector<double>(f, f + 3); r["moment"] = std::vector<double>(m, m + 3);
+    return r;
+  }
+
   void RemoveParticles(const std::vector<PetscInt> &idx) { Call([&] { return SPHRemoveParticles(sph_, (PetscInt)idx.size(), idx.data()); }, true, true); }
   long long RefineParticles(const std::vector<PetscInt> &idx)
   {
@@ -484,6 +493,7 @@ PYBIND11_MODULE(_gsph, m)
     .def("history", &Solver::History)
     .def("deposit", &Solver::Deposit)
     .def("failure_line", &Solver::FailureLine)
+    .def("body_force", &Solver::BodyForce)
     .def("probe", &Solver::Probe)
     .def("remove_particles", &Solver::RemoveParticles)
     .def("refine_particles", &Solver::RefineParticles)

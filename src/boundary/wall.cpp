@@ -7,7 +7,8 @@
      p_w = ( sum_f p_f W_wf + (g - a_w) . sum_f rho_f (x_w - x_f) W_wf ) / sum_f W_wf,
    clamped at 0 so that walls never pull the fluid; the density follows from the inverse EOS, and
    the velocity seen by the viscous term is 2 v_w - v~ (no-slip) or v~ (free-slip), with
-   v~ = sum_f v_f W_wf / sum_f W_wf the Shepard-interpolated fluid velocity. The continuity
+   v~ = sum_f v_f W_wf / sum_f W_wf the Shepard-interpolated fluid velocity and v_w the wall
+   particle's own velocity (a moving wall's: its rigid motion, src/boundary/rigid.cpp). The continuity
    equation uses the wall's own (prescribed) velocity. Owned walls are computed here, then sent to
    the ghosts so that every rank sees the owner's value.
 
@@ -80,6 +81,7 @@ struct WallPass {
   {
     const SPHBodyParams *bi = L.bi;
     PetscReal           *Di = D + (size_t)i * SPH_DERIVED;
+    const PetscReal     *vw = X + (size_t)i * bs + DIM; /* the wall particle's own velocity (a moving wall's, src/boundary/rigid.cpp) */
     if (L.sw > 0) {
       const PetscReal p = PetscMax(0.0, (L.sp + L.sg) / L.sw);
       PetscReal       mean;
@@ -91,14 +93,14 @@ struct WallPass {
       Di[1] = SPHTaitDensity(bi, p);
       for (PetscInt d = 0; d < DIM; d++) {
         const PetscReal vt = L.sv[d] / L.sw;
-        Di[3 + d]          = bi->slip == SPH_WALL_NOSLIP ? 2.0 * bi->vwall[d] - vt : vt;
+        Di[3 + d]          = bi->slip == SPH_WALL_NOSLIP ? 2.0 * vw[d] - vt : vt;
       }
       if (bi->slip == SPH_WALL_FREESLIP && L.solid) { /* mirror the normal part (see above) */
         PetscReal nn = 0, vn = 0;
         for (PetscInt d = 0; d < DIM; d++) nn += L.sn[d] * L.sn[d];
         if (nn > 0) {
           nn = PetscSqrtReal(nn);
-          for (PetscInt d = 0; d < DIM; d++) vn += (Di[3 + d] - bi->vwall[d]) * L.sn[d] / nn;
+          for (PetscInt d = 0; d < DIM; d++) vn += (Di[3 + d] - vw[d]) * L.sn[d] / nn;
           for (PetscInt d = 0; d < DIM; d++) Di[3 + d] -= 2.0 * vn * L.sn[d] / nn;
         }
       }
@@ -106,7 +108,7 @@ struct WallPass {
       for (PetscInt c = 0; c < 6; c++) Di[6 + c] = 0;
       Di[0] = 0;
       Di[1] = bi->rho0;
-      for (PetscInt d = 0; d < DIM; d++) Di[3 + d] = bi->vwall[d];
+      for (PetscInt d = 0; d < DIM; d++) Di[3 + d] = vw[d];
     }
     Di[2] = bi->c0;
     return 0;

@@ -53,6 +53,13 @@ static PetscErrorCode ResolveFile(SPH sph, const SPHBody *b, const char opt[], c
   SETERRQ(PetscObjectComm((PetscObject)sph), PETSC_ERR_FILE_OPEN, "body %s: -%s%s %s: cannot read the file", b->name, b->prefix, opt, given);
 }
 
+PetscErrorCode SPHBodyResolveFile_Private(SPH sph, const SPHBody *b, const char opt[], const char given[], std::string &path)
+{
+  PetscFunctionBegin;
+  PetscCall(ResolveFile(sph, b, opt, given, path));
+  PetscFunctionReturn(0);
+}
+
 /* A real array option of exactly want values (want < 0: an even number, at least -want). */
 static PetscErrorCode RealArray(SPH sph, const SPHBody *b, PetscOptionItems *PetscOptionsObject, const char opt[], const char help[], std::vector<PetscReal> &v, PetscInt want, PetscBool required)
 {

@@ -150,8 +150,9 @@ PetscErrorCode SPHWriteSummary(SPH sph, const char file[])
       }
       fprintf(fp, "]}},\n");
     }
-    fprintf(fp, "  \"performance\": {\"wall_time\": %.6g, \"rhs_evaluations\": %lld, \"pair_interactions\": %lld, \"particle_steps_per_second\": %.6g, \"pair_interactions_per_second\": %.6g, \"peak_rss_bytes\": %.6g, \"memory_per_particle_bytes\": %.6g}\n}\n", (double)wall, (long long)calls,
-            (long long)pairs, wall > 0 ? (double)dg.nglobal * (double)sph->step / (double)wall : 0.0, wall > 0 ? (double)pairs / (double)wall : 0.0, (double)grss, dg.nglobal ? (double)grss / dg.nglobal : 0.0);
+    PetscCall(SPHRigidWriteSummary_Private(sph, fp));
+    fprintf(fp, "  \"performance\": {\"wall_time\": %.6g, \"rhs_evaluations\": %lld, \"pair_interactions\": %lld, \"particle_steps_per_second\": %.6g, \"pair_interactions_per_second\": %.6g, \"peak_rss_bytes\": %.6g, \"memory_per_particle_bytes\": %.6g, \"rebuilds\": %d}\n}\n", (double)wall, (long long)calls,
+            (long long)pairs, wall > 0 ? (double)dg.nglobal * (double)sph->step / (double)wall : 0.0, wall > 0 ? (double)pairs / (double)wall : 0.0, (double)grss, dg.nglobal ? (double)grss / dg.nglobal : 0.0, (int)sph->nrebuild);
     PetscCheck(fclose(fp) == 0, PETSC_COMM_SELF, PETSC_ERR_FILE_WRITE, "-sph_summary: writing %s failed", tmp);
     PetscCheck(rename(tmp, file) == 0, PETSC_COMM_SELF, PETSC_ERR_FILE_WRITE, "-sph_summary: cannot rename %s to %s", tmp, file);
   }

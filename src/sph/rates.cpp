@@ -117,12 +117,31 @@ static inline PetscReal StoreAcceleration(const PetscReal acc[], const PetscReal
   return a2;
 }
 
-/* Initial rates of particle i: dx/dt = v (not in the kick), every other rate zero. */
+/* Initial rates of particle i: dx/dt = v (not in the kick; not for a moving wall, which its motion
+   law places, src/boundary/rigid.cpp), every other rate zero. */
 template <int DIM, int PHASE>
-static inline void ClearRates(const PetscReal *qi, PetscInt bs, PetscReal *fi)
+static inline void ClearRates(const PetscReal *qi, const SPHBodyParams *bi, PetscInt bs, PetscReal *fi)
 {
-  for (PetscInt d = 0; d < DIM; d++) fi[d] = (PHASE == SPH_RATES_KICK) ? 0.0 : qi[Q_V + d];
+  for (PetscInt d = 0; d < DIM; d++) fi[d] = (PHASE == SPH_RATES_KICK || bi->rigid) ? 0.0 : qi[Q_V + d];
   for (PetscInt d = DIM; d < bs; d++) fi[d] = 0.0;
+}
+
+/* The reaction on the walls (src/boundary/rigid.cpp): a wall pair's contribution ai to dv_i/dt
+   puts -m_i ai on the wall body of particle j, with its moment about the body's reference point.
+   Rwi: particle i's row (slots x 6), cref: slots x 3. */
+template <int DIM>
+static inline void AddWallReaction(PetscReal *Rwi, const PetscReal *cref, PetscInt slot, const PetscReal *xj, PetscReal mi, const PetscReal ai[])
+{
+  PetscReal       *r = Rwi + 6 * slot, f[3] = {0, 0, 0}, a[3] = {0, 0, 0};
+  const PetscReal *c = cref + 3 * slot;
+  for (PetscInt d = 0; d < DIM; d++) {
+    f[d] = -mi * ai[d];
+    a[d] = xj[d] - c[d];
+    r[d] += f[d];
+  }
+  r[3] += a[1] * f[2] - a[2] * f[1];
+  r[4] += a[2] * f[0] - a[0] * f[2];
+  r[5] += a[0] * f[1] - a[1] * f[0];
 }
 
 /* Fluid particles: continuity, momentum with pressure and artificial viscosity, delta-SPH. */
@@ -136,6 +155,9 @@ struct FluidPass {
   PetscReal           *F;
   PetscInt             bs;
   PetscReal            alpha, beta, damp, delta, g[3];
+  PetscReal           *Rw;   /* the wall reaction rows (kick phases), NULL: none */
+  const PetscReal     *cref;
+  PetscInt             nw;
 
   struct Local {
     const PetscReal     *qi;
@@ -149,7 +171,9 @@ struct FluidPass {
   {
     L.qi = Q + (size_t)i * Q_BASE;
     L.bi = &bp[B[i]];
-    ClearRates<DIM, PHASE>(L.qi, bs, F + (size_t)i * bs);
+    ClearRates<DIM, PHASE>(L.qi, L.bi, bs, F + (size_t)i * bs);
+    if (Rw)
+      for (PetscInt k = 0; k < 6 * nw; k++) Rw[(size_t)i * 6 * nw + k] = 0.0;
     if (L.bi->kind != SPH_BODY_FLUID) return false;
     L.rhoi   = L.qi[Q_RHO];
     L.pri    = L.qi[Q_PR];
@@ -159,7 +183,7 @@ struct FluidPass {
     L.drho   = 0;
     return true;
   }
-  void pair(PetscInt, const gsph::Pair<DIM> &p, Local &L) const
+  void pair(PetscInt i, const gsph::Pair<DIM> &p, Local &L) const
   {
     const PetscReal *qi = L.qi, *qj = p.rec;
     const PetscReal  mj = qj[Q_M], rhoj = qj[Q_RHO], hij = p.hij, Fij = p.F;
@@ -183,6 +207,11 @@ struct FluidPass {
       }
       const PetscReal s = -mj * pt * Fij;
       for (PetscInt d = 0; d < DIM; d++) L.acc[d] += s * p.r[d];
+      if (Rw && qj[Q_KIND] == (PetscReal)SPH_BODY_WALL) {
+        PetscReal ai[3] = {0, 0, 0};
+        for (PetscInt d = 0; d < DIM; d++) ai[d] = s * p.r[d];
+        AddWallReaction<DIM>(Rw + (size_t)i * 6 * nw, cref, bp[B[p.j]].wslot, qj + Q_X, qi[Q_M], ai);
+      }
     }
   }
   PetscReal finish(PetscInt i, Local &L) const
@@ -268,6 +297,9 @@ struct SolidPass {
   PetscReal            alpha, beta, damp, g[3], aeps, an, xi;
   PetscBool            correct, symav;
   Kernel               kernel;
+  PetscReal           *Rw;   /* the wall reaction rows (kick phases), NULL: none */
+  const PetscReal     *cref;
+  PetscInt             nw;
 
   struct Local {
     const PetscReal     *qi, *ui;
@@ -283,7 +315,9 @@ struct SolidPass {
     L.ui = X + (size_t)i * bs;
     L.bi = &bp[B[i]];
     PetscReal *fi = F + (size_t)i * bs;
-    ClearRates<DIM, PHASE>(L.qi, bs, fi);
+    ClearRates<DIM, PHASE>(L.qi, L.bi, bs, fi);
+    if (Rw)
+      for (PetscInt k = 0; k < 6 * nw; k++) Rw[(size_t)i * 6 * nw + k] = 0.0;
     if (PHASE != SPH_RATES_KICK)
       for (PetscInt d = 0; d < DIM; d++) fi[SPH_UOFF(DIM) + d] = L.qi[Q_V + d]; /* displacement */
     if (L.bi->kind == SPH_BODY_WALL) return false;
@@ -296,7 +330,7 @@ struct SolidPass {
       for (PetscInt b = 0; b < 3; b++) L.L[a][b] = L.G[a][b] = 0;
     return true;
   }
-  void pair(PetscInt, const gsph::Pair<DIM> &p, Local &L) const
+  void pair(PetscInt i, const gsph::Pair<DIM> &p, Local &L) const
   {
     /* Voigt index of the tensor component (a, b): xx yy zz xy yz xz */
     static const int vi[3][3] = {{0, 3, 5}, {3, 1, 4}, {5, 4, 2}};
@@ -326,11 +360,14 @@ struct SolidPass {
         const PetscReal dpij = 0.5 * (qi[lay.dp] + qj[lay.dp]);
         fn = PetscPowReal(p.W / kernel.W(dpij, hij), an);
       }
+      PetscReal ai[3] = {0, 0, 0};
       for (PetscInt a = 0; a < DIM; a++) {
         PetscReal sr = -Pi * p.r[a];
         for (PetscInt b = 0; b < DIM; b++) sr += (qi[lay.sig + vi[a][b]] + qj[lay.sig + vi[a][b]] + (aeps > 0 ? fn * (qi[lay.art + vi[a][b]] + qj[lay.art + vi[a][b]]) : 0.0)) * p.r[b];
-        L.acc[a] += mj * sr * Fij;
+        ai[a] = mj * sr * Fij;
+        L.acc[a] += ai[a];
       }
+      if (Rw && qj[Q_KIND] == (PetscReal)SPH_BODY_WALL) AddWallReaction<DIM>(Rw + (size_t)i * 6 * nw, cref, bp[B[p.j]].wslot, qj + Q_X, qi[Q_M], ai);
       if (xi > 0 && L.bi->kind == SPH_BODY_SOLID && qj[Q_KIND] == (PetscReal)SPH_BODY_SOLID) {
         /* hourglass stiffness: d_ij = u_ij - (H_i + H_j)/2 x_ij */
         const PetscReal *Hi = qi + lay.grad, *Hj = qj + lay.grad, *uj = qj + lay.u;
@@ -419,17 +456,20 @@ template <class Kernel, int DIM, int PHASE>
 static gsph::SweepResult RatesPhase(SPH sph, const Kernel K, PetscReal t, PetscReal *F)
 {
   const PetscReal damp = (t < sph->damping_end) ? sph->damping_coeff : 0.0;
+  PetscReal       *Rw   = NULL;
+  const PetscReal *cref = NULL;
+  const PetscInt   nw   = PHASE == SPH_RATES_DRIFT ? 0 : SPHRigidForceBegin_Private(sph, t, &Rw, &cref);
   if (sph->has_solid) {
     /* the drift has no momentum term: neither artificial stress nor hourglass force */
     const RecordLayout lay = MakeRecordLayout(true, PHASE != SPH_RATES_DRIFT && sph->art_eps > 0, PHASE != SPH_RATES_DRIFT && sph->hourglass > 0);
     PackNeighbourData(sph, lay);
     SolidPass<Kernel, DIM, PHASE> pass{sph->Q.data(), sph->X.data(), sph->B.data(), sph->bparams, F, sph->bs, lay, sph->av_alpha, sph->av_beta, damp, {sph->gravity[0], sph->gravity[1], sph->gravity[2]},
-                                       lay.has_art ? sph->art_eps : 0.0, sph->art_n, lay.has_grad ? sph->hourglass : 0.0, sph->gradient_correction, sph->av_expansion, K};
+                                       lay.has_art ? sph->art_eps : 0.0, sph->art_n, lay.has_grad ? sph->hourglass : 0.0, sph->gradient_correction, sph->av_expansion, K, Rw, cref, nw};
     return gsph::Traverse<DIM>(sph, SolidSource{sph->Q.data(), lay.stride}, K, pass);
   }
   const RecordLayout lay = MakeRecordLayout(false, false, false);
   PackNeighbourData(sph, lay);
-  FluidPass<DIM, PHASE> pass{sph->Q.data(), sph->B.data(), sph->bparams, F, sph->bs, sph->av_alpha, sph->av_beta, damp, sph->delta, {sph->gravity[0], sph->gravity[1], sph->gravity[2]}};
+  FluidPass<DIM, PHASE> pass{sph->Q.data(), sph->B.data(), sph->bparams, F, sph->bs, sph->av_alpha, sph->av_beta, damp, sph->delta, {sph->gravity[0], sph->gravity[1], sph->gravity[2]}, Rw, cref, nw};
   return gsph::Traverse<DIM>(sph, FluidSource{sph->Q.data(), Q_BASE}, K, pass);
 }
 
@@ -474,6 +514,7 @@ PetscErrorCode SPHComputeRates_Private(SPH sph, PetscReal t, const PetscReal *u,
   }
   const gsph::SweepResult res = Rates(sph, t, phase, f);
   const PetscInt64        pairs = res.pairs;
+  if (phase != SPH_RATES_DRIFT) PetscCall(SPHRigidForceEnd_Private(sph, t));
   if (phase == SPH_RATES_ALL || phase == SPH_RATES_KICK) sph->amax = PetscSqrtReal(res.max);
   if (phase == SPH_RATES_ALL || phase == SPH_RATES_KICK) { /* a Verlet step's kick and drift together make one interaction per pair */
     sph->pairs += pairs;

@@ -138,10 +138,13 @@ static PetscErrorCode SPHComputeTimeStep(SPH sph, PetscReal *dt)
 #pragma omp parallel for schedule(static) reduction(min : l0, l1) reduction(max : l2)
     for (PetscInt i = 0; i < n; i++) {
       const SPHBodyParams *b = &sph->bparams[B[i]];
-      if (b->kind == SPH_BODY_WALL) continue;
-      PetscReal v2 = 0;
+      PetscReal            v2 = 0;
       for (PetscInt d = 0; d < dim; d++) v2 += X[i * bs + dim + d] * X[i * bs + dim + d];
       const PetscReal v = PetscSqrtReal(v2);
+      if (b->kind == SPH_BODY_WALL) { /* a moving wall enters the skin condition only */
+        l2 = PetscMax(l2, v);
+        continue;
+      }
       l0                = PetscMin(l0, H[i] / (b->c0 + v));
       l1                = PetscMin(l1, H[i]);
       l2                = PetscMax(l2, v);
@@ -329,6 +332,7 @@ PetscErrorCode SPHStep(SPH sph)
   }
   sph->step++;
   sph->prepared = PETSC_FALSE;
+  PetscCall(SPHRigidRecord_Private(sph));
   PetscCall(SPHCheckState(sph));
   PetscCall(SPHKineticDamping(sph));
   PetscCall(SPHProbeRecord_Private(sph));

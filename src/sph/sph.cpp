@@ -208,12 +208,13 @@ static PetscErrorCode SPHBodySetFromOptions(SPH sph, SPHBody *b, PetscReal dp_de
     b->p.rho0 = rho;
   }
   PetscOptionsEnd();
+  b->p.rigid = 0;
+  if (kind == SPH_BODY_WALL) PetscCall(SPHRigidBodySetFromOptions_Private(sph, b, (PetscInt)(b - sph->bodies)));
   b->kind   = (SPHBodyKind)kind;
   b->p.dp   = b->dp;
   b->p.kind = kind;
   b->p.slip = slip;
   if (kind == SPH_BODY_WALL) {
-    for (PetscInt d = 0; d < 3; d++) b->p.vwall[d] = b->velocity[d];
     if (b->layers < 0) b->layers = (PetscInt)PetscCeilReal(2.0 * b->hfac - 1e-9);
     PetscCheck(b->layers >= 1, comm, PETSC_ERR_ARG_OUTOFRANGE, "body %s: -%slayers %" PetscInt_FMT " must be >= 1", b->name, b->prefix, b->layers);
   } else {
@@ -385,6 +386,7 @@ static PetscErrorCode SPHSetFromOptions_Read(SPH sph)
   PetscCall(PetscOptionsRealArray("-sph_probe", "Follow the moving particle nearest this point [m] and record its displacement every step (summary: probe)", "SPHGetProbe", sph->probe_point, &n, &sph->probe_set));
   PetscCheck(!sph->probe_set || n == sph->dim, comm, PETSC_ERR_ARG_SIZ, "-sph_probe has %" PetscInt_FMT " values, -sph_dim is %" PetscInt_FMT, n, sph->dim);
   PetscCall(PetscOptionsInt("-sph_monitor", "Print a progress line (step, t, dt, N, mass, kinetic energy, elapsed, ETA) every this many steps (0: off)", "SPHMonitorSet", sph->monitor_interval, &sph->monitor_interval, NULL));
+  PetscCall(SPHRigidSetFromOptions_Private(sph, PetscOptionsObject));
   PetscOptionsHeadEnd();
 
   PetscOptionsHeadBegin(PetscOptionsObject, "Dynamic refinement (the criteria: -<body>_refine)");
@@ -541,6 +543,7 @@ PetscErrorCode SPHSetUp(SPH sph)
     PetscCall(SPHGetDiagnostics(sph, &dg));
     if (!sph->restart_file[0]) sph->mass0 = dg.mass;
   }
+  PetscCall(SPHRigidSetUp_Private(sph));
   PetscCall(SPHValidateSetUp_Private(sph));
   PetscCall(SPHProbeSetUp_Private(sph));
   PetscCall(PetscTime(&sph->wall_start));
@@ -614,6 +617,7 @@ PetscErrorCode SPHDestroy(SPH *sph)
     SPHBodyDestroyGeometry_Private(&(*sph)->bodies[b]);
     SPHBodyDestroyGeometry_Private(&(*sph)->shapes[b]);
   }
+  SPHRigidDestroy_Private(*sph);
   PetscCall(PetscSFDestroy(&(*sph)->halo));
   PetscCall(TSDestroy(&(*sph)->ts));
   PetscCall(DMDestroy(&(*sph)->sw));

@@ -52,7 +52,8 @@ typedef struct {
   PetscReal c0;       /* reference sound speed [m/s]; solids: the model's P-wave speed */
   PetscReal gamma;    /* Tait exponent (solids: 1, the linear EOS walls take from them) */
   PetscReal B;        /* Tait stiffness rho0 c0^2 / gamma [Pa] */
-  PetscReal vwall[3]; /* prescribed wall velocity [m/s] */
+  PetscInt  rigid;    /* walls: moved by a rigid motion law (src/boundary/rigid.cpp), not drifted */
+  PetscInt  wslot;    /* walls: index among the wall bodies (the reaction force's slot); -1 otherwise */
   /* solids */
   PetscInt  model;    /* index of the body's model in the compiled list (src/material/models.h); -1: not a solid */
   PetscReal G;        /* the model's shear modulus scale [Pa] (hourglass stiffness) */
@@ -245,6 +246,8 @@ struct _p_SPH {
   PetscInt64 refine_merges;    /* families of daughters merged back (coarsening) */
   std::vector<PetscReal> Gv;   /* owned: |grad v| of the velocity-gradient criterion */
 
+  struct SPHRigid_Private *rigid; /* moving walls and the reaction forces (src/boundary/rigid.cpp) */
+
   /* monitors */
   PetscInt      nmon;
   SPHMonitorFn  mon[8];
@@ -277,6 +280,17 @@ PETSC_INTERN PetscErrorCode SPHHaloUpdateDerived_Private(SPH);
 PETSC_INTERN PetscErrorCode SPHHaloUpdateGradient_Private(SPH);
 PETSC_INTERN PetscErrorCode SPHNeighboursBuild_Private(SPH);         /* partition/neighbours.cpp */
 PETSC_INTERN PetscErrorCode SPHComputeDerived_Private(SPH);          /* boundary/wall.cpp */
+PETSC_INTERN PetscErrorCode SPHRigidBodySetFromOptions_Private(SPH, SPHBody *, PetscInt); /* boundary/rigid.cpp */
+PETSC_INTERN PetscErrorCode SPHRigidSetFromOptions_Private(SPH, PetscOptionItems *);
+PETSC_INTERN PetscErrorCode SPHRigidSetUp_Private(SPH);
+PETSC_INTERN PetscBool      SPHRigidAny_Private(SPH);
+PETSC_INTERN PetscErrorCode SPHRigidPlace_Private(SPH, PetscReal *, PetscReal, PetscReal);
+PETSC_INTERN PetscInt       SPHRigidForceBegin_Private(SPH, PetscReal, PetscReal **, const PetscReal **);
+PETSC_INTERN PetscErrorCode SPHRigidForceEnd_Private(SPH, PetscReal);
+PETSC_INTERN PetscErrorCode SPHRigidRecord_Private(SPH);
+PETSC_INTERN PetscErrorCode SPHRigidWriteSummary_Private(SPH, FILE *);
+PETSC_INTERN void           SPHRigidDestroy_Private(SPH);
+PETSC_INTERN PetscErrorCode SPHBodyResolveFile_Private(SPH, const SPHBody *, const char[], const char[], std::string &); /* case/geometry.cpp */
 PETSC_INTERN PetscErrorCode SPHRHSFunction_Private(TS, PetscReal, Vec, Vec, void *); /* sph/rates.cpp */
 enum { SPH_RATES_ALL = 0, SPH_RATES_KICK = 1, SPH_RATES_DRIFT = 2 };
 PETSC_INTERN PetscErrorCode SPHComputeRates_Private(SPH, PetscReal, const PetscReal *, PetscReal *, PetscInt);

@@ -71,6 +71,7 @@ static PetscErrorCode TSSPHVerletHalfDrift(SPH sph, Vec U, PetscReal dt, Vec F)
   PetscScalar       *u;
   const PetscScalar *f = NULL;
   const PetscInt     dim = sph->dim, bs = sph->bs, n = sph->nown;
+  const PetscInt    *B = sph->B.data();
 
   PetscFunctionBegin;
   PetscCall(VecGetArray(U, &u));
@@ -78,12 +79,26 @@ static PetscErrorCode TSSPHVerletHalfDrift(SPH sph, Vec U, PetscReal dt, Vec F)
 #pragma omp parallel for schedule(static)
   for (PetscInt p = 0; p < n; p++) {
     PetscScalar *up = u + (size_t)p * bs;
-    if (!f)
-      for (PetscInt d = 0; d < dim; d++) up[d] += 0.5 * dt * up[dim + d];
-    else
+    if (!f) {
+      if (!sph->bparams[B[p]].rigid) /* moving walls are placed by their motion law */
+        for (PetscInt d = 0; d < dim; d++) up[d] += 0.5 * dt * up[dim + d];
+    } else
       for (PetscInt k = 2 * dim; k < bs; k++) up[k] += 0.5 * dt * f[(size_t)p * bs + k];
   }
   if (F) PetscCall(VecRestoreArrayRead(F, &f));
+  PetscCall(VecRestoreArray(U, &u));
+  PetscFunctionReturn(0);
+}
+
+/* Moving walls (src/boundary/rigid.cpp) carried from t1 to t2, the times of the drifts. */
+static PetscErrorCode TSSPHVerletPlace(SPH sph, Vec U, PetscReal t1, PetscReal t2)
+{
+  PetscScalar *u;
+
+  PetscFunctionBegin;
+  if (!SPHRigidAny_Private(sph)) PetscFunctionReturn(0);
+  PetscCall(VecGetArray(U, &u));
+  PetscCall(SPHRigidPlace_Private(sph, u, t1, t2));
   PetscCall(VecRestoreArray(U, &u));
   PetscFunctionReturn(0);
 }
@@ -104,10 +119,12 @@ static PetscErrorCode TSStep_SPHVerlet(TS ts)
   if (!vt->fsal) PetscCall(SPHComputeRatesVec_Private(sph, t, U, vt->Fd, SPH_RATES_DRIFT));
   PetscCall(TSPreStage(ts, t));
   PetscCall(VecAXPY(U, 0.5 * dt, vt->Fd));
+  PetscCall(TSSPHVerletPlace(sph, U, t, t + 0.5 * dt));
   PetscCall(TSSPHVerletReturn(sph, U));
   PetscCall(SPHComputeRatesVec_Private(sph, t + 0.5 * dt, U, vt->F, SPH_RATES_KICK));
   PetscCall(TSSPHVerletKick(sph, U, dt, vt->F));
   PetscCall(TSSPHVerletHalfDrift(sph, U, dt, NULL)); /* x^{n+1} = x^{n+1/2} + dt/2 v^{n+1}: exact */
+  PetscCall(TSSPHVerletPlace(sph, U, t + 0.5 * dt, t + dt));
   PetscCall(SPHComputeRatesVec_Private(sph, t + dt, U, vt->Fd, SPH_RATES_DRIFT));
   PetscCall(TSSPHVerletHalfDrift(sph, U, dt, vt->Fd)); /* the rest of Q with the rates at x^{n+1}, v^{n+1} */
   PetscCall(TSSPHVerletReturn(sph, U));

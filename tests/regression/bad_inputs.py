@@ -289,6 +289,35 @@ def cases(A, d, ck, case):
     ]:
         add(args, want)
 
+    # -- moving walls and body forces ---------------------------------------------------------------
+    pd = case("paddle2d.yaml") + ["-sph_dp", "0.02", "-sph_max_steps", "3"] + out
+    gt = case("hydrostatic_gate2d.yaml") + ["-sph_dp", "0.02", "-sph_max_steps", "3", "-sph_force_interval", "0"] + out
+
+    def table(name, text):
+        p = path(name)
+        with open(p, "w") as fp:
+            fp.write(text)
+        return p
+    for args, want in [
+        (pd + ["-paddle_motion", "spin"], "-paddle_motion"),
+        (gt + ["-gate_motion", "table"], "-gate_motion table needs -gate_motion_table <file>"),
+        (pd + ["-paddle_motion", "table", "-paddle_angular_velocity", "0", "-paddle_motion_table", path("none.csv")], "-paddle_motion_ramp_time is given but -paddle_motion is table"),
+        (gt + ["-gate_motion", "table", "-gate_motion_table", path("missing.csv")], "-gate_motion_table"),
+        (gt + ["-gate_motion", "table", "-gate_motion_table", table("one_row.csv", "0,0,0,1\n")], "has 1 row(s): a piecewise-linear motion needs at least 2"),
+        (gt + ["-gate_motion", "table", "-gate_motion_table", table("unsorted.csv", "0,0,0,1\n0.2,0,0,1\n0.1,0,0,1\n")], "line 3: time 0.1 is not after the previous row's 0.2"),
+        (gt + ["-gate_motion", "table", "-gate_motion_table", table("columns.csv", "0,0,0\n0.2,0,0\n")], "line 1: 3 values, expected 4"),
+        (gt + ["-gate_motion", "table", "-gate_motion_table", table("text.csv", "t,vx,vy,w\n0,0,0,1\n0.1,x,0,1\n")], "line 3: not a row of numbers"),
+        (gt + ["-gate_motion", "table", "-gate_angular_velocity", "1", "-gate_motion_table", table("ok.csv", "0,0,0,1\n0.2,0,0,1\n")], "takes the velocity from -gate_motion_table; leave out -gate_velocity and -gate_angular_velocity"),
+        (pd + ["-paddle_motion_ramp_time", "-1"], "-paddle_motion ramp needs -paddle_motion_ramp_time > 0 (s), got -1."),
+        (pd + ["-paddle_motion", "constant", "-paddle_motion_ramp_time", "0.1"], "-paddle_motion_ramp_time is given but -paddle_motion is constant"),
+        (pd + ["-paddle_rotation_centre", "0.3"], "-paddle_rotation_centre takes 2 values, got 1"),
+        (pd + ["-paddle_angular_velocity", "inf"], "-paddle_angular_velocity"),
+        (pd + ["-ts_type", "rk"], "-paddle_motion ramp with an -angular_velocity needs -ts_type sphverlet"),
+        (pd + ["-sph_force_interval", "-2"], "-sph_force_interval -2 must be >= 0"),
+        (case("dambreak3d.yaml") + ["-sph_dp", "0.0146", "-sph_max_steps", "3", "-tank_angular_velocity", "1", "-tank_rotation_axis", "0,0,0"] + out, "-tank_rotation_axis (0., 0., 0.) is not a direction"),
+    ]:
+        add(args, want)
+
     # -- case files ---------------------------------------------------------------------------------
     with open(os.path.join(A.examples, "dambreak2d.yaml")) as fp:
         dam = fp.read()

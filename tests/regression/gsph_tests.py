@@ -1084,6 +1084,103 @@ def test_restart():
         print("%d rank(s): restart from step 80 equals the uninterrupted run at step 160 bit for bit (t = %.17g)" % (ranks, a[4]))
 
 
+def body_field(f):
+    with h5py.File(f, "r") as h:
+        return np.asarray(h["/particle_fields/body"]).ravel().astype(np.int64), np.asarray(h["/particle_fields/id"]).ravel().astype(np.int64)
+
+
+def test_body_force():
+    """The water's force on a gate (examples/hydrostatic_gate2d.yaml) against hydrostatics: F_x =
+    -rho g H^2/2 within 3%, its line of action M_z/|F_x| at H/3 above the floor within 3%; gate and
+    tank together carry the water's weight (Newton's third law) within 0.2% and no net horizontal
+    force; the summary's last force equals the CSV's last row; 1, 2 and 4 ranks agree to 1e-9."""
+    rho, g, H = 1000.0, 9.81, 0.3
+    F0 = 0.5 * rho * g * H * H
+    got = {}
+    for ranks in (1, 2, 4):
+        d = fresh("gate%d" % ranks)
+        s = os.path.join(d, "summary.json")
+        run(case("hydrostatic_gate2d.yaml") + ["-sph_output_dir", d, "-sph_summary", s, "-sph_monitor", "0", "-sph_output_interval", "0"], ranks=ranks)
+        S = summary(s)
+        gate, tank = S["bodies"]["gate"], S["bodies"]["tank"]
+        fx, mz = gate["force"][0], gate["moment"][2]
+        weight = S["mass"] * g
+        ex, arm = fx / -F0 - 1, (mz / abs(fx)) / (H / 3) - 1
+        ey = -(gate["force"][1] + tank["force"][1]) / weight - 1
+        hx = (gate["force"][0] + tank["force"][0]) / weight
+        print("%d rank(s): gate F_x %.4f N (hydrostatic %.4f, %+.2f%%), line of action %.5f m (H/3 = %.5f, %+.2f%%); gate + tank F_y %.4f N, weight %.4f N (%+.3f%%), net F_x %.2e of it"
+              % (ranks, fx, -F0, 100 * ex, mz / abs(fx), H / 3, 100 * arm, gate["force"][1] + tank["force"][1], weight, 100 * ey, hx))
+        if abs(ex) > 0.03 or abs(arm) > 0.03:
+            fail("gate force or its line of action outside 3% of hydrostatics")
+        if abs(ey) > 0.002 or abs(hx) > 1e-6:
+            fail("the walls' forces do not balance the water's weight")
+        with open(os.path.join(d, "body_forces.csv")) as fp:
+            rows = [r.split(",") for r in fp.read().split("\n")[1:] if r]
+        gr = [r for r in rows if r[2] == "gate"]
+        steps = [int(r[1]) for r in gr]
+        if steps != list(range(50, S["steps"] + 1, 50)):
+            fail("the CSV's gate rows are at steps %s..., not every 50 steps to %d" % (steps[:4], S["steps"]))
+        hist = gate["history"]
+        k = int(np.argmin(np.abs(np.array(hist["time"]) - float(gr[-1][0]))))
+        if abs(float(gr[-1][3]) - hist["fx"][k]) > 1e-8 * abs(fx) or abs(float(gr[-1][8]) - hist["mz"][k]) > 1e-8 * abs(mz):
+            fail("the CSV's last gate row %s does not match the summary's history (t %.10g, F_x %.10g)" % (gr[-1], hist["time"][k], hist["fx"][k]))
+        got[ranks] = np.array(gate["force"][:2] + [mz] + tank["force"][:2] + [tank["moment"][2]])
+    for ranks in (2, 4):
+        dev = np.max(np.abs(got[ranks] - got[1]) / np.maximum(np.abs(got[1]), 1.0))
+        print("%d ranks against 1: forces and moments differ by %.2e (relative)" % (ranks, dev))
+        if dev > 1e-9:
+            fail("%d ranks give other forces than 1" % ranks)
+
+
+def test_rigid_motion():
+    """A paddle turning in water (examples/paddle2d.yaml, angular velocity ramped over T): its particles
+    follow the rigid map x = c + R(Theta) (x0 - c), Theta = omega (t - T/2), within 1e-12 m, and their
+    velocities are omega x (x - c) within 1e-12 m/s; 2 ranks give the same paddle (1e-12 m) and torque
+    (1e-9); a restart from a checkpoint continues bit for bit; the torque opposes the rotation."""
+    omega, T, c = math.pi, 0.2, np.array([0.3, 0.14])
+    common = ["-sph_dp", "0.02", "-sph_end_time", "0.3", "-sph_output_interval", "0.3", "-sph_output_format", "hdf5", "-sph_monitor", "0"]
+    res = {}
+    for ranks in (1, 2):
+        d = fresh("paddle%d" % ranks)
+        s = os.path.join(d, "summary.json")
+        run(case("paddle2d.yaml") + common + ["-sph_output_dir", d, "-sph_summary", s, "-sph_checkpoint_interval", "200"], ranks=ranks)
+        files = sorted(f for f in os.listdir(os.path.join(d, "h5")) if f.endswith(".h5"))
+        ids0, x0, _, _, t0 = state_by_id(os.path.join(d, "h5", files[0]))
+        ids, x, v, _, t = state_by_id(last_h5(d))
+        body, bid = body_field(last_h5(d))
+        paddle = np.isin(ids, bid[body == 1])
+        th = omega * (t - T / 2)
+        R = np.array([[math.cos(th), -math.sin(th)], [math.sin(th), math.cos(th)]])
+        xe = c + (x0[paddle][:, :2] - c) @ R.T
+        ve = omega * np.stack([-(x[paddle][:, 1] - c[1]), x[paddle][:, 0] - c[0]], axis=1)
+        ex, ev = np.max(np.abs(x[paddle][:, :2] - xe)), np.max(np.abs(v[paddle][:, :2] - ve))
+        S = summary(s)
+        tz = S["bodies"]["paddle"]["moment"][2]
+        print("%d rank(s): t = %.6f s, Theta = %.6f rad, %d paddle particles within %.2e m of the rigid map, velocities within %.2e m/s; torque %.5f N m; %d rebuilds in %d steps"
+              % (ranks, t, th, int(paddle.sum()), ex, ev, tz, S["performance"]["rebuilds"], S["steps"]))
+        if ex > 1e-12 or ev > 1e-12:
+            fail("the paddle does not follow its prescribed rotation")
+        if not tz < 0:
+            fail("the water's torque on the paddle %.4g N m does not oppose its rotation" % tz)
+        res[ranks] = (x[paddle], tz, d)
+    dx = np.max(np.abs(res[2][0] - res[1][0]))
+    dt = abs(res[2][1] - res[1][1]) / abs(res[1][1])
+    print("2 ranks against 1: paddle positions %.2e m apart, torque %.2e relative" % (dx, dt))
+    if dx > 1e-12 or dt > 1e-9:
+        fail("2 ranks move the paddle or load it differently")
+    d = res[1][2]
+    chk = os.path.join(d, "checkpoint_00000200.h5")
+    if not os.path.exists(chk):
+        fail("no checkpoint %s" % chk)
+    db = fresh("paddle_restart")
+    run(case("paddle2d.yaml") + common + ["-sph_output_dir", db, "-sph_restart", chk, "-sph_checkpoint_interval", "200"])
+    a, b = state_by_id(last_h5(d)), state_by_id(last_h5(db))
+    for k, name in enumerate(["id", "position", "velocity", "density", "time"]):
+        if not np.array_equal(np.asarray(a[k]), np.asarray(b[k])):
+            fail("restarted %s differs from the uninterrupted run" % name)
+    print("restart from step 200 equals the uninterrupted run bit for bit (t = %.17g)" % a[4])
+
+
 def vtk_reader_errors(reader, path):
     """Read path with a VTK XML reader; the errors VTK reports (it prints them, it does not raise)."""
     errors = []

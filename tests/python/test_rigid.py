@@ -1,0 +1,107 @@
+"""Rigid walls that move (src/boundary/rigid.cpp) against independent arithmetic: a wall follows a
+piecewise-linear velocity table and a ramp exactly (its displacement the exact integral of the law,
+computed here with numpy), turns about its centre by the integrated angle, and the force API reports
+the material's force on each wall body (zero on a wall that touches nothing, Newton's third law
+against the weight at rest)."""
+import math
+
+import numpy as np
+import pytest
+
+import gsph
+
+
+def case(extra=None):
+    """Water at rest in a tank, and a plate (a wall body) above it that touches nothing."""
+    o = {"sph_dim": 2, "sph_dp": 0.02, "sph_h_factor": 1.3, "sph_end_time": 1, "sph_monitor": 0, "sph_output_interval": 0,
+         "sph_domain_lower": "-0.2,-0.2", "sph_domain_upper": "1.2,1.0", "sph_gravity": "0,-9.81", "sph_av_alpha": 0.1,
+         "sph_bodies": "water,plate,tank",
+         "water_type": "fluid", "water_lower": "0,0", "water_upper": "0.4,0.2", "water_density": 1000, "water_sound_speed": 20, "water_hydrostatic": 1,
+         "tank_type": "wall", "tank_shape": "tank", "tank_lower": "0,0", "tank_upper": "0.4,0.3", "tank_density": 1000,
+         "plate_type": "wall", "plate_lower": "0.1,0.5", "plate_upper": "0.2,0.56", "plate_density": 1000}
+    o.update(extra or {})
+    return o
+
+
+def plate_state(s):
+    body, ids, x, v = (s.field(k, copy=True) for k in ("body", "id", "position", "velocity"))
+    m = body[:, 0] == 1
+    o = np.argsort(ids[m, 0])
+    return ids[m, 0][o], x[m][o], v[m][o]
+
+
+def integral(tt, vv, t):
+    """int_0^t of the piecewise-linear law through (tt, vv), held constant outside: exact by
+    trapezoids on a grid that contains every breakpoint."""
+    grid = np.unique(np.concatenate([[0.0, t], np.asarray(tt)[(np.asarray(tt) > 0) & (np.asarray(tt) < t)]]))
+    vals = np.interp(grid, tt, vv)
+    return float(np.sum(0.5 * np.diff(grid) * (vals[1:] + vals[:-1])))
+
+
+def run_to(s, t_end):
+    s.end_time = t_end
+    s.solve()
+
+
+def test_table_motion(tmp_path):
+    """Rows t, vx, vy, omega: the plate's centre moves by the exact integral of the table and turns
+    by the integral of omega, to 1e-12 m; velocities are the table's at t plus omega x r."""
+    rows = [(0.02, 0.0, 0.0, 0.0), (0.05, 0.4, 0.1, 0.0), (0.08, 0.4, -0.2, 2.0), (0.10, -0.1, 0.0, -1.0)]
+    f = tmp_path / "motion.csv"
+    f.write_text("# t, vx, vy, omega\nt vx vy omega\n" + "\n".join(",".join(repr(v) for v in r) for r in rows) + "\n")
+    c0 = np.array([0.15, 0.53])
+    with gsph.Solver(options=case({"plate_motion": "table", "plate_motion_table": str(f)})) as s:
+        s.setup()
+        ids0, x0, _ = plate_state(s)
+        run_to(s, 0.12)
+        t = s.time
+        ids, x, v = plate_state(s)
+    assert np.array_equal(ids, ids0)
+    tt = [r[0] for r in rows]
+    C = np.array([integral(tt, [r[1] for r in rows], t), integral(tt, [r[2] for r in rows], t)])
+    th = integral(tt, [r[3] for r in rows], t)
+    R = np.array([[math.cos(th), -math.sin(th)], [math.sin(th), math.cos(th)]])
+    xe = c0 + C + (x0 - c0) @ R.T
+    assert np.max(np.abs(x - xe)) < 1e-12
+    Vt = np.array([np.interp(t, tt, [r[1] for r in rows]), np.interp(t, tt, [r[2] for r in rows])])
+    w = np.interp(t, tt, [r[3] for r in rows])
+    r = x - (c0 + C)
+    ve = Vt + w * np.stack([-r[:, 1], r[:, 0]], axis=1)
+    assert np.max(np.abs(v - ve)) < 1e-12
+    assert abs(th) > 0.01 and np.linalg.norm(C) > 0.005  # the test moved the plate
+
+
+def test_ramp_translation():
+    """-plate_motion ramp: x(t) = x0 + V t^2/(2T) before T, x0 + V (t - T/2) after; v = V min(t/T, 1)."""
+    V, T = np.array([0.5, -0.25]), 0.03
+    with gsph.Solver(options=case({"plate_motion": "ramp", "plate_velocity": "0.5,-0.25", "plate_motion_ramp_time": T})) as s:
+        s.setup()
+        _, x0, v0 = plate_state(s)
+        assert np.max(np.abs(v0)) == 0
+        for t_end in (0.02, 0.06):
+            run_to(s, t_end)
+            t = s.time
+            _, x, v = plate_state(s)
+            disp = V * (0.5 * t * t / T if t <= T else t - 0.5 * T)
+            assert np.max(np.abs(x - x0 - disp)) < 1e-12
+            assert np.max(np.abs(v - V * min(t / T, 1.0))) < 1e-14
+
+
+def test_body_force_api():
+    """The plate touches nothing: zero force. At rest the tank carries the water's weight (0.5%),
+    with no net horizontal force and, the tank being symmetric about its centre, no moment. A fluid
+    body has no force: an error naming it."""
+    with gsph.Solver(options=case({"sph_damping_coefficient": 100, "sph_damping_end_time": 0.3})) as s:
+        run_to(s, 0.3)
+        plate = s.body_force("plate")
+        tank = s.body_force("tank")
+        mass = s.diagnostics()["mass"]
+        with pytest.raises(gsph.Error, match="water is not a wall"):
+            s.body_force("water")
+        with pytest.raises(gsph.Error, match="no body"):
+            s.body_force("nothing")
+    assert plate["force"] == [0.0, 0.0, 0.0] and plate["moment"] == [0.0, 0.0, 0.0]
+    W = mass * 9.81
+    assert abs(-tank["force"][1] / W - 1) < 0.005
+    assert abs(tank["force"][0]) < 1e-9 * W
+    assert abs(tank["moment"][2]) < 1e-3 * W * 0.2
