@@ -265,8 +265,8 @@ PetscErrorCode SPHRigidBodySetFromOptions_Private(SPH sph, SPHBody *b, PetscInt 
     PetscCheck(nn > 0 && std::isfinite(nn), comm, PETSC_ERR_ARG_OUTOFRANGE, "body %s: -%srotation_axis (%g, %g, %g) is not a direction", b->name, b->prefix, (double)a[0], (double)a[1], (double)a[2]);
     for (PetscInt d = 0; d < 3; d++) m.axis[d] = a[d] / nn;
   }
-  PetscCall(PetscOptionsReal("-motion_ramp_time", "-motion ramp: time over which the velocity and angular velocity rise linearly from 0 to -velocity and -angular_velocity [s]", "None", m.ramp, &m.ramp, &set));
-  PetscCheck(!set || m.type == SPH_MOTION_RAMP, comm, PETSC_ERR_ARG_INCOMP, "body %s: -%smotion_ramp_time is given but -%smotion is %s, not ramp", b->name, b->prefix, b->prefix, SPHMotionTypes[m.type]);
+  PetscCall(PetscOptionsReal("-motion_ramp_time", "-motion ramp: time over which the velocity and angular velocity rise linearly from 0 to -velocity and -angular_velocity [s] (0: none, with another -motion)", "None", m.ramp, &m.ramp, &set));
+  PetscCheck(!set || m.ramp == 0 || m.type == SPH_MOTION_RAMP, comm, PETSC_ERR_ARG_INCOMP, "body %s: -%smotion_ramp_time is given but -%smotion is %s, not ramp", b->name, b->prefix, b->prefix, SPHMotionTypes[m.type]);
   if (m.type == SPH_MOTION_RAMP) PetscCheck(m.ramp > 0 && std::isfinite(m.ramp), comm, PETSC_ERR_ARG_OUTOFRANGE, "body %s: -%smotion ramp needs -%smotion_ramp_time > 0 (s), got %g", b->name, b->prefix, b->prefix, (double)m.ramp);
   PetscCall(PetscOptionsString("-motion_table", "-motion table: file of rows t [s], the velocity components [m/s], the angular velocity [rad/s]; piecewise linear in t, held at the first and last rows outside them", "None", file, file, sizeof(file), &set));
   PetscCheck(!set || m.type == SPH_MOTION_TABLE, comm, PETSC_ERR_ARG_INCOMP, "body %s: -%smotion_table is given but -%smotion is %s, not table", b->name, b->prefix, b->prefix, SPHMotionTypes[m.type]);

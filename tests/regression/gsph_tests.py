@@ -1181,6 +1181,73 @@ def test_rigid_motion():
     print("restart from step 200 equals the uninterrupted run bit for bit (t = %.17g)" % a[4])
 
 
+def body_history(S, name):
+    h = S["bodies"][name]["history"]
+    return np.array(h["time"]), np.array(h["fx"]), np.array(h["fy"])
+
+
+def test_footing():
+    """A rough rigid strip footing (examples/footing2d.yaml at B = 10 dp) pushed into undrained clay:
+    the mean bearing pressure F_y/B between 5% and 10% of B of settlement within 10% of Prandtl's
+    (2 + pi) c_u, and rising from zero (no pressure before contact, the plateau reached by 5%);
+    2 ranks give the same pressures to 1e-9."""
+    cu, B, v, ramp = 1.0e4, 0.2, 0.02, 0.05
+    qu = (2 + math.pi) * cu
+    got = {}
+    for ranks in (1, 2):
+        d = fresh("footing%d" % ranks)
+        s = os.path.join(d, "summary.json")
+        run(case("footing2d.yaml") + ["-sph_dp", "0.02", "-sph_end_time", "1.05", "-footing_wall_slip", "noslip", "-sph_output_dir", d, "-sph_summary", s,
+                                      "-sph_output_interval", "0", "-sph_force_interval", "0", "-sph_monitor", "0"], ranks=ranks)
+        S = summary(s)
+        t, fx, fy = body_history(S, "footing")
+        settle = v * np.where(t < ramp, 0.5 * t * t / ramp, t - 0.5 * ramp)
+        q = fy / B
+        w = (settle >= 0.05 * B) & (settle <= 0.10 * B)
+        qm = q[w].mean()
+        early = q[settle <= 0.01 * B].mean()
+        print("%d rank(s): q between 5%% and 10%% of B settlement %.1f kPa = %.3f c_u (Prandtl 5.142 c_u, %+.1f%%); q at s < 1%% of B %.1f kPa"
+              % (ranks, qm / 1e3, qm / cu, 100 * (qm / qu - 1), early / 1e3))
+        if abs(qm / qu - 1) > 0.10:
+            fail("the rough footing's bearing pressure is not within 10% of Prandtl's")
+        if not early < 0.8 * qu:
+            fail("the bearing pressure is at the plateau before the footing has settled")
+        got[ranks] = q
+    dev = np.max(np.abs(got[2] - got[1])) / qu
+    print("2 ranks against 1: pressures differ by %.2e of q_u" % dev)
+    if dev > 1e-9:
+        fail("2 ranks give another pressure history")
+
+
+def test_passive_pressure():
+    """Earth pressure on a smooth wall (examples/passive_wall2d.yaml at H = 10 dp): at rest the sand's
+    thrust is K0 gamma H^2/2 within 6%; pushed into the sand by 1% to 6% of H it holds Rankine's
+    passive K_p gamma H^2/2 (K_p = 3 at phi = 30 deg) within 15% throughout."""
+    gam, H, phi = 2000 * 9.81, 0.5, math.radians(30)
+    kp, k0 = (1 + math.sin(phi)) / (1 - math.sin(phi)), 1 - math.sin(phi)
+    common = ["-sph_dp", "0.05", "-sph_output_interval", "0", "-sph_force_interval", "0", "-sph_monitor", "0"]
+    d = fresh("atrest")
+    s = os.path.join(d, "summary.json")
+    run(case("passive_wall2d.yaml") + common + ["-wall_motion", "constant", "-wall_velocity", "0,0", "-wall_motion_ramp_time", "0", "-sph_options_strict", "0",
+                                                "-sph_end_time", "0.3", "-sph_output_dir", d, "-sph_summary", s])
+    t, fx, _ = body_history(summary(s), "wall")
+    p0 = -fx.mean()
+    print("at rest: thrust %.0f N/m, K0 gamma H^2/2 = %.0f N/m (%+.1f%%)" % (p0, 0.5 * k0 * gam * H * H, 100 * (p0 / (0.5 * k0 * gam * H * H) - 1)))
+    if abs(p0 / (0.5 * k0 * gam * H * H) - 1) > 0.06:
+        fail("the at-rest thrust is not K0 gamma H^2/2")
+    d = fresh("passive")
+    s = os.path.join(d, "summary.json")
+    run(case("passive_wall2d.yaml") + common + ["-sph_output_dir", d, "-sph_summary", s])
+    t, fx, _ = body_history(summary(s), "wall")
+    disp = 0.01 * np.where(t < 0.1, 0.5 * t * t / 0.1, t - 0.05)
+    pp = 0.5 * kp * gam * H * H
+    w = (disp >= 0.01 * H) & (disp <= 0.06 * H)
+    r = -fx[w] / pp
+    print("passive: thrust over K_p gamma H^2/2 = %.0f N/m between 1%% and 6%% of H: mean %.3f, windows %s" % (pp, r.mean(), " ".join("%.3f" % c.mean() for c in np.array_split(r, 5))))
+    if not all(abs(c.mean() - 1) <= 0.15 for c in np.array_split(r, 5)):
+        fail("the passive thrust is not within 15% of Rankine's")
+
+
 def vtk_reader_errors(reader, path):
     """Read path with a VTK XML reader; the errors VTK reports (it prints them, it does not raise)."""
     errors = []
