@@ -35,6 +35,7 @@
 */
 #include "../sph/sphimpl.h"
 #include "../io/io.h"
+#include <Eigen/Dense>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -42,8 +43,8 @@
 #include <sstream>
 #include <string>
 
-static const char *const SPHMotionTypes[] = {"constant", "ramp", "table", "SPHMotionType", "SPH_MOTION_", NULL};
-enum { SPH_MOTION_CONSTANT = 0, SPH_MOTION_RAMP, SPH_MOTION_TABLE };
+static const char *const SPHMotionTypes[] = {"constant", "ramp", "table", "free", "SPHMotionType", "SPH_MOTION_", NULL};
+enum { SPH_MOTION_CONSTANT = 0, SPH_MOTION_RAMP, SPH_MOTION_TABLE, SPH_MOTION_FREE };
 
 struct SPHRigidBody_Private {
   PetscInt               type = SPH_MOTION_CONSTANT;
@@ -53,6 +54,12 @@ struct SPHRigidBody_Private {
   std::vector<PetscReal> table;                  /* rows of ncol values: t, v(dim), omega */
   PetscInt               ncol = 0;
   std::string            table_file;
+  /* free motion (-<w>_motion free): Newton-Euler for the body's mass and inertia about c */
+  PetscReal              mass = -1, body_density = -1, inertia[6] = {-1, 0, 0, 0, 0, 0}; /* 2D: I_zz; 3D: Ixx Iyy Izz Ixy Iyz Ixz (world axes at t = 0) */
+  PetscReal              load[3] = {0, 0, 0};    /* an applied force besides gravity [N] */
+  PetscBool              fixdof[4] = {PETSC_FALSE, PETSC_FALSE, PETSC_FALSE, PETSC_FALSE}; /* x, y, z, rotation held */
+  PetscReal              c[3] = {0, 0, 0}, Vf[3] = {0, 0, 0}, w[3] = {0, 0, 0}, q[4] = {1, 0, 0, 0}; /* state: centre, velocity, angular velocity, orientation (2D: q[0] the angle; 3D: a unit quaternion) */
+  PetscReal              Ib[6] = {0, 0, 0, 0, 0, 0}; /* 3D: the inertia in the body frame (the world's at t = 0) */
 };
 
 struct SPHRigid_Private {
@@ -66,6 +73,7 @@ struct SPHRigid_Private {
   std::vector<PetscReal>            hist;  /* per step: t, then slots x 6 */
   PetscInt                          csv_interval = 0;
   PetscBool                         csv_started = PETSC_FALSE;
+  PetscBool                         restored = PETSC_FALSE; /* the free bodies' state came from a checkpoint */
 };
 
 static SPHRigid_Private *Rigid(SPH sph)
@@ -180,6 +188,10 @@ static void Centre(SPH sph, PetscInt b, PetscReal t, PetscReal c[3])
 {
   const SPHRigidBody_Private &m = sph->rigid->body[b];
   PetscReal                   C[3], th;
+  if (m.type == SPH_MOTION_FREE) {
+    for (PetscInt d = 0; d < 3; d++) c[d] = m.c[d];
+    return;
+  }
   MotionDisplacement(m, sph->dim, t, C, &th);
   for (PetscInt d = 0; d < 3; d++) c[d] = m.c0[d] + C[d];
 }
@@ -250,7 +262,7 @@ PetscErrorCode SPHRigidBodySetFromOptions_Private(SPH sph, SPHBody *b, PetscInt 
     if (b->velocity[d] != 0) vset = PETSC_TRUE;
   }
   PetscOptionsBegin(comm, b->prefix, "Wall body: rigid motion", "SPH");
-  PetscCall(PetscOptionsEList("-motion", "Prescribed rigid motion of the wall: constant (-velocity and -angular_velocity), ramp (both rising linearly from 0 over -motion_ramp_time) or table (-motion_table)", "None", SPHMotionTypes, 3, SPHMotionTypes[m.type], &m.type, NULL));
+  PetscCall(PetscOptionsEList("-motion", "Prescribed rigid motion of the wall: constant (-velocity and -angular_velocity), ramp (both rising linearly from 0 over -motion_ramp_time) table (-motion_table) or free (moved by the material, gravity and -load: -mass, -inertia)", "None", SPHMotionTypes, 4, SPHMotionTypes[m.type], &m.type, NULL));
   PetscCall(PetscOptionsReal("-angular_velocity", "Angular velocity of the wall about its rotation axis through -rotation_centre [rad/s] (counter-clockwise in 2D)", "None", m.omega, &m.omega, NULL));
   PetscCheck(std::isfinite(m.omega), comm, PETSC_ERR_ARG_OUTOFRANGE, "body %s: -%sangular_velocity %g is not finite", b->name, b->prefix, (double)m.omega);
   n = sph->dim;
@@ -270,6 +282,43 @@ PetscErrorCode SPHRigidBodySetFromOptions_Private(SPH sph, SPHBody *b, PetscInt 
   if (m.type == SPH_MOTION_RAMP) PetscCheck(m.ramp > 0 && std::isfinite(m.ramp), comm, PETSC_ERR_ARG_OUTOFRANGE, "body %s: -%smotion ramp needs -%smotion_ramp_time > 0 (s), got %g", b->name, b->prefix, b->prefix, (double)m.ramp);
   PetscCall(PetscOptionsString("-motion_table", "-motion table: file of rows t [s], the velocity components [m/s], the angular velocity [rad/s]; piecewise linear in t, held at the first and last rows outside them", "None", file, file, sizeof(file), &set));
   PetscCheck(!set || m.type == SPH_MOTION_TABLE, comm, PETSC_ERR_ARG_INCOMP, "body %s: -%smotion_table is given but -%smotion is %s, not table", b->name, b->prefix, b->prefix, SPHMotionTypes[m.type]);
+  if (m.type == SPH_MOTION_FREE) {
+    PetscBool mset, dset, iset;
+    PetscInt  ni = sph->dim == 2 ? 1 : 6, nl = sph->dim;
+    char     *dof[4] = {NULL, NULL, NULL, NULL};
+    PetscInt  ndof = 4;
+    PetscCall(PetscOptionsReal("-mass", "-motion free: the body's mass [kg; kg/m in 2D] (default: -body_density times its particles' volume)", "None", m.mass, &m.mass, &mset));
+    PetscCall(PetscOptionsReal("-body_density", "-motion free: the body's density, for its mass and inertia from its particles [kg/m^3]", "None", m.body_density, &m.body_density, &dset));
+    PetscCall(PetscOptionsRealArray("-inertia", "-motion free: moment of inertia about -rotation_centre [kg m^2; per m in 2D: I_zz]; 3D: Ixx,Iyy,Izz,Ixy,Iyz,Ixz (default: from the particles and -body_density)", "None", m.inertia, &ni, &iset));
+    PetscCheck(!iset || ni == (sph->dim == 2 ? 1 : 6), comm, PETSC_ERR_ARG_SIZ, "body %s: -%sinertia takes %d values in %" PetscInt_FMT "D, got %" PetscInt_FMT, b->name, b->prefix, sph->dim == 2 ? 1 : 6, sph->dim, ni);
+    PetscCall(PetscOptionsRealArray("-load", "-motion free: a constant force applied to the body besides gravity and the material's [N; N/m in 2D]", "None", m.load, &nl, &set));
+    PetscCheck(!set || nl == sph->dim, comm, PETSC_ERR_ARG_SIZ, "body %s: -%sload takes %" PetscInt_FMT " values, got %" PetscInt_FMT, b->name, b->prefix, sph->dim, nl);
+    PetscCall(PetscOptionsStringArray("-constrain", "-motion free: degrees of freedom held at their initial velocity, any of x, y, z, rotation (e.g. y free only: x,rotation)", "None", dof, &ndof, &set));
+    for (PetscInt k = 0; k < ndof; k++) {
+      static const char *names[4] = {"x", "y", "z", "rotation"};
+      PetscInt           which    = -1;
+      for (PetscInt d = 0; d < 4; d++)
+        if (!strcmp(dof[k], names[d]) && (d < sph->dim || d == 3)) which = d;
+      PetscCheck(which >= 0, comm, PETSC_ERR_ARG_OUTOFRANGE, "body %s: -%sconstrain %s is not one of %s, rotation", b->name, b->prefix, dof[k], sph->dim == 2 ? "x, y" : "x, y, z");
+      m.fixdof[which] = PETSC_TRUE;
+      PetscCall(PetscFree(dof[k]));
+    }
+    PetscCheck(!mset || (m.mass > 0 && std::isfinite(m.mass)), comm, PETSC_ERR_ARG_OUTOFRANGE, "body %s: -%smass %g must be > 0", b->name, b->prefix, (double)m.mass);
+    PetscCheck(!dset || (m.body_density > 0 && std::isfinite(m.body_density)), comm, PETSC_ERR_ARG_OUTOFRANGE, "body %s: -%sbody_density %g must be > 0", b->name, b->prefix, (double)m.body_density);
+    PetscCheck(mset || dset, comm, PETSC_ERR_ARG_WRONG, "body %s: -%smotion free needs -%smass or -%sbody_density", b->name, b->prefix, b->prefix, b->prefix);
+    if (iset) {
+      if (sph->dim == 2) PetscCheck(m.inertia[0] > 0 && std::isfinite(m.inertia[0]), comm, PETSC_ERR_ARG_OUTOFRANGE, "body %s: -%sinertia %g must be > 0", b->name, b->prefix, (double)m.inertia[0]);
+      else {
+        Eigen::Matrix3d I;
+        I << m.inertia[0], m.inertia[3], m.inertia[5], m.inertia[3], m.inertia[1], m.inertia[4], m.inertia[5], m.inertia[4], m.inertia[2];
+        Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(I);
+        PetscCheck(I.allFinite() && es.eigenvalues().minCoeff() > 0, comm, PETSC_ERR_ARG_OUTOFRANGE, "body %s: -%sinertia is not positive definite (eigenvalues %g, %g, %g)", b->name, b->prefix, (double)es.eigenvalues()(0), (double)es.eigenvalues()(1), (double)es.eigenvalues()(2));
+      }
+    } else {
+      PetscCheck(dset, comm, PETSC_ERR_ARG_WRONG, "body %s: -%smotion free needs -%sinertia, or -%sbody_density to compute it from the particles", b->name, b->prefix, b->prefix, b->prefix);
+      m.inertia[0] = -1; /* computed at set-up */
+    }
+  }
   PetscOptionsEnd();
   if (m.type == SPH_MOTION_TABLE) {
     PetscCheck(file[0], comm, PETSC_ERR_ARG_WRONG, "body %s: -%smotion table needs -%smotion_table <file> (rows t, v_1..v_%" PetscInt_FMT ", omega)", b->name, b->prefix, b->prefix, sph->dim);
@@ -279,7 +328,13 @@ PetscErrorCode SPHRigidBodySetFromOptions_Private(SPH sph, SPHBody *b, PetscInt 
   }
   m.rigid = (PetscBool)(m.type != SPH_MOTION_CONSTANT || m.omega != 0);
   b->p.rigid = m.rigid;
-  if (m.rigid) { /* the initial velocity is the law's at t = 0 (set-up places the walls) */
+  if (m.type == SPH_MOTION_FREE) { /* the initial velocities; the centre, mass and inertia at set-up */
+    if (sph->dim == 2) m.q[0] = 0; /* the angle */
+    for (PetscInt d = 0; d < 3; d++) {
+      m.Vf[d] = d < sph->dim ? b->velocity[d] : 0.0;
+      m.w[d] = sph->dim == 2 ? (d == 2 ? m.omega : 0.0) : m.omega * m.axis[d];
+    }
+  } else if (m.rigid) { /* the initial velocity is the law's at t = 0 (set-up places the walls) */
     PetscReal V[3], w;
     MotionVelocity(m, sph->dim, 0, V, &w);
     for (PetscInt d = 0; d < 3; d++) b->velocity[d] = V[d];
@@ -299,6 +354,67 @@ PetscErrorCode SPHRigidSetFromOptions_Private(SPH sph, PetscOptionItems *PetscOp
 }
 
 /* ---------------------------------------------------------------- set-up and placement */
+
+/* A free body's centre (its particles' centroid unless -rotation_centre), mass and inertia (from its
+   particles and -body_density unless given): sums over the owned particles, then over the ranks. */
+static PetscErrorCode FreeBodiesSetUp(SPH sph)
+{
+  SPHRigid_Private *rg  = sph->rigid;
+  const PetscInt    dim = sph->dim, bs = sph->bs;
+  MPI_Comm          comm = PetscObjectComm((PetscObject)sph);
+  PetscInt          n, *body;
+  PetscReal        *state;
+
+  PetscFunctionBegin;
+  PetscCall(DMSwarmGetLocalSize(sph->sw, &n));
+  PetscCall(DMSwarmGetField(sph->sw, SPH_FIELD_STATE, NULL, NULL, (void **)&state));
+  PetscCall(DMSwarmGetField(sph->sw, SPH_FIELD_BODY, NULL, NULL, (void **)&body));
+  for (PetscInt b = 0; b < sph->nbodies; b++) {
+    SPHRigidBody_Private &m = rg->body[b];
+    if (m.type != SPH_MOTION_FREE) continue;
+    const SPHBody *bd  = &sph->bodies[b];
+    PetscReal      vol = 1, loc[4] = {0, 0, 0, 0}, glob[4];
+    for (PetscInt d = 0; d < dim; d++) vol *= bd->dp;
+    for (PetscInt p = 0; p < n; p++)
+      if (body[p] == b) {
+        loc[3] += 1;
+        for (PetscInt d = 0; d < dim; d++) loc[d] += state[(size_t)p * bs + d];
+      }
+    PetscCall(MPIU_Allreduce(loc, glob, 4, MPIU_REAL, MPIU_SUM, comm));
+    if (!m.centre_set)
+      for (PetscInt d = 0; d < 3; d++) m.c0[d] = d < dim ? glob[d] / glob[3] : 0.0;
+    for (PetscInt d = 0; d < 3; d++) m.c[d] = m.c0[d];
+    if (!(m.mass > 0)) m.mass = m.body_density * vol * glob[3];
+    if (m.inertia[0] > 0)
+      for (PetscInt k = 0; k < 6; k++) m.Ib[k] = m.inertia[k];
+    else { /* sum of (rho_b dp^dim) (|r|^2 I - r r) over the particles */
+      PetscReal li[6] = {0, 0, 0, 0, 0, 0}, gi[6];
+      const PetscReal mp = m.body_density * vol;
+      for (PetscInt p = 0; p < n; p++)
+        if (body[p] == b) {
+          PetscReal r[3] = {0, 0, 0};
+          for (PetscInt d = 0; d < dim; d++) r[d] = state[(size_t)p * bs + d] - m.c[d];
+          const PetscReal r2 = r[0] * r[0] + r[1] * r[1] + r[2] * r[2];
+          li[0] += mp * (r2 - r[0] * r[0]);
+          li[1] += mp * (r2 - r[1] * r[1]);
+          li[2] += mp * (r2 - r[2] * r[2]);
+          li[3] -= mp * r[0] * r[1];
+          li[4] -= mp * r[1] * r[2];
+          li[5] -= mp * r[0] * r[2];
+        }
+      PetscCall(MPIU_Allreduce(li, gi, 6, MPIU_REAL, MPIU_SUM, comm));
+      if (dim == 2) {
+        m.Ib[0] = gi[2]; /* I_zz */
+        for (PetscInt k = 1; k < 6; k++) m.Ib[k] = 0;
+      } else
+        for (PetscInt k = 0; k < 6; k++) m.Ib[k] = gi[k];
+    }
+    PetscCheck(m.mass > 0 && m.Ib[0] > 0, comm, PETSC_ERR_ARG_WRONG, "body %s: -%smotion free: its mass %g and inertia %g must be > 0", bd->name, bd->prefix, (double)m.mass, (double)m.Ib[0]);
+  }
+  PetscCall(DMSwarmRestoreField(sph->sw, SPH_FIELD_BODY, NULL, NULL, (void **)&body));
+  PetscCall(DMSwarmRestoreField(sph->sw, SPH_FIELD_STATE, NULL, NULL, (void **)&state));
+  PetscFunctionReturn(0);
+}
 
 /* After the bodies exist: the wall slots, the default reference points, the check of the TS type,
    and the velocities of the moving walls at the current time. */
@@ -326,6 +442,7 @@ PetscErrorCode SPHRigidSetUp_Private(SPH sph)
   }
   rg->force.assign(rg->walls.size() * 6, 0.0);
   rg->cref.assign(rg->walls.size() * 3, 0.0);
+  if (!rg->restored) PetscCall(FreeBodiesSetUp(sph));
   if (anyrigid) {
     PetscCall(PetscObjectTypeCompare((PetscObject)sph->ts, TSSPHVERLET, &verlet));
     for (PetscInt b = 0; b < sph->nbodies; b++)
@@ -354,23 +471,49 @@ PetscErrorCode SPHRigidPlace_Private(SPH sph, PetscReal *u, PetscReal t1, PetscR
   const PetscInt dim = sph->dim, bs = sph->bs;
   PetscInt       n, *body;
   struct Map {
-    PetscReal c1[3], c2[3], dth, V[3], w;
+    PetscReal c1[3], c2[3], axis[3], dth, V[3], w[3];
   } map[SPH_MAX_BODIES];
 
   PetscFunctionBegin;
   if (!SPHRigidAny_Private(sph)) PetscFunctionReturn(0);
   for (PetscInt b = 0; b < sph->nbodies; b++) {
-    const SPHRigidBody_Private &m = sph->rigid->body[b];
+    SPHRigidBody_Private &m = sph->rigid->body[b];
+    Map                  &mp = map[b];
     if (!m.rigid) continue;
-    PetscReal C1[3], C2[3], th1, th2;
+    if (m.type == SPH_MOTION_FREE) { /* the body's own state: a drift of t2 - t1 with its velocities */
+      const PetscReal h = t2 - t1;
+      PetscReal       wn = 0;
+      for (PetscInt d = 0; d < 3; d++) {
+        mp.c1[d] = m.c[d];
+        mp.c2[d] = m.c[d] + h * m.Vf[d];
+        mp.V[d]  = m.Vf[d];
+        mp.w[d]  = m.w[d];
+        wn += m.w[d] * m.w[d];
+      }
+      wn = PetscSqrtReal(wn);
+      for (PetscInt d = 0; d < 3; d++) mp.axis[d] = dim == 2 ? (d == 2 ? 1.0 : 0.0) : (wn > 0 ? m.w[d] / wn : 0.0);
+      mp.dth = dim == 2 ? h * m.w[2] : h * wn;
+      for (PetscInt d = 0; d < 3; d++) m.c[d] = mp.c2[d];
+      if (dim == 2) m.q[0] += mp.dth;
+      else if (mp.dth != 0) { /* q <- dq q, dq the rotation by dth about the axis */
+        const Eigen::Quaterniond dq(Eigen::AngleAxisd(mp.dth, Eigen::Vector3d(mp.axis[0], mp.axis[1], mp.axis[2])));
+        Eigen::Quaterniond       qq(m.q[0], m.q[1], m.q[2], m.q[3]);
+        qq = (dq * qq).normalized();
+        m.q[0] = qq.w(), m.q[1] = qq.x(), m.q[2] = qq.y(), m.q[3] = qq.z();
+      }
+      continue;
+    }
+    PetscReal C1[3], C2[3], th1, th2, w;
     MotionDisplacement(m, dim, t1, C1, &th1);
     MotionDisplacement(m, dim, t2, C2, &th2);
     for (PetscInt d = 0; d < 3; d++) {
-      map[b].c1[d] = m.c0[d] + C1[d];
-      map[b].c2[d] = m.c0[d] + C2[d];
+      mp.c1[d]   = m.c0[d] + C1[d];
+      mp.c2[d]   = m.c0[d] + C2[d];
+      mp.axis[d] = dim == 2 ? (d == 2 ? 1.0 : 0.0) : m.axis[d];
     }
-    map[b].dth = th2 - th1;
-    MotionVelocity(m, dim, t2, map[b].V, &map[b].w);
+    mp.dth = th2 - th1;
+    MotionVelocity(m, dim, t2, mp.V, &w);
+    for (PetscInt d = 0; d < 3; d++) mp.w[d] = w * mp.axis[d];
   }
   PetscCall(DMSwarmGetLocalSize(sph->sw, &n));
   PetscCall(DMSwarmGetField(sph->sw, SPH_FIELD_BODY, NULL, NULL, (void **)&body));
@@ -378,22 +521,92 @@ PetscErrorCode SPHRigidPlace_Private(SPH sph, PetscReal *u, PetscReal t1, PetscR
   for (PetscInt p = 0; p < n; p++) {
     const PetscInt b = body[p];
     if (!sph->bparams[b].rigid) continue;
-    const SPHRigidBody_Private &m  = sph->rigid->body[b];
-    const Map                  &mp = map[b];
-    PetscReal                  *up = u + (size_t)p * bs, r[3] = {0, 0, 0}, y[3], wr[3], wa[3];
+    const Map &mp = map[b];
+    PetscReal *up = u + (size_t)p * bs, r[3] = {0, 0, 0}, y[3], wr[3];
     for (PetscInt d = 0; d < dim; d++) r[d] = up[d] - mp.c1[d];
-    if (mp.dth != 0) Rotate(dim, m.axis, mp.dth, r, y);
+    if (mp.dth != 0) Rotate(dim, mp.axis, mp.dth, r, y);
     else
       for (PetscInt d = 0; d < 3; d++) y[d] = r[d];
     if (t2 != t1) /* t1 = t2 (set-up, restart): the velocities only, the positions kept bit for bit */
       for (PetscInt d = 0; d < dim; d++) up[d] = mp.c2[d] + y[d];
     for (PetscInt d = 0; d < dim; d++) y[d] = up[d] - mp.c2[d]; /* the velocity from the stored position alone: a restart recomputes it bit for bit */
-    for (PetscInt d = 0; d < 3; d++) wa[d] = mp.w * (dim == 2 ? (d == 2 ? 1.0 : 0.0) : m.axis[d]);
-    Cross(wa, y, wr);
+    Cross(mp.w, y, wr);
     for (PetscInt d = 0; d < dim; d++) up[dim + d] = mp.V[d] + wr[d];
   }
   PetscCall(DMSwarmRestoreField(sph->sw, SPH_FIELD_BODY, NULL, NULL, (void **)&body));
   PetscFunctionReturn(0);
+}
+
+/* The kick of the free bodies (after the particles' kick, with the force of the same kick):
+   M dV/dt = F + load + M g, and for the rotation I dw/dt = M_c - w x I w with I = R I_b R^T
+   (2D: I_zz dw/dt = M_z). Held degrees of freedom keep their velocity. */
+PetscErrorCode SPHRigidKick_Private(SPH sph, PetscReal dt)
+{
+  SPHRigid_Private *rg = sph->rigid;
+
+  PetscFunctionBegin;
+  if (!rg) PetscFunctionReturn(0);
+  for (PetscInt s = 0; s < (PetscInt)rg->walls.size(); s++) {
+    SPHRigidBody_Private &m = rg->body[rg->walls[s]];
+    if (m.type != SPH_MOTION_FREE) continue;
+    const PetscReal *f = &rg->force[6 * s];
+    for (PetscInt d = 0; d < sph->dim; d++)
+      if (!m.fixdof[d]) m.Vf[d] += dt * ((f[d] + m.load[d]) / m.mass + sph->gravity[d]);
+    if (m.fixdof[3]) continue;
+    if (sph->dim == 2) m.w[2] += dt * f[5] / m.Ib[0];
+    else {
+      const Eigen::Quaterniond qq(m.q[0], m.q[1], m.q[2], m.q[3]);
+      const Eigen::Matrix3d    R = qq.toRotationMatrix();
+      Eigen::Matrix3d          Ib;
+      Ib << m.Ib[0], m.Ib[3], m.Ib[5], m.Ib[3], m.Ib[1], m.Ib[4], m.Ib[5], m.Ib[4], m.Ib[2];
+      const Eigen::Matrix3d I = R * Ib * R.transpose();
+      const Eigen::Vector3d w(m.w[0], m.w[1], m.w[2]), M(f[3], f[4], f[5]);
+      const Eigen::Vector3d dw = I.ldlt().solve(M - w.cross(I * w));
+      for (PetscInt d = 0; d < 3; d++) m.w[d] += dt * dw(d);
+    }
+  }
+  PetscFunctionReturn(0);
+}
+
+/* The free bodies' state for a checkpoint, in body order: c(3) V(3) w(3) q(4) mass I_b(6). */
+#define SPH_RIGID_STATE 20
+PetscInt SPHRigidStateSize_Private(SPH sph)
+{
+  PetscInt n = 0;
+  if (sph->rigid)
+    for (const SPHRigidBody_Private &m : sph->rigid->body)
+      if (m.type == SPH_MOTION_FREE) n += SPH_RIGID_STATE;
+  return n;
+}
+
+void SPHRigidGetState_Private(SPH sph, std::vector<PetscReal> &v)
+{
+  v.clear();
+  if (!sph->rigid) return;
+  for (const SPHRigidBody_Private &m : sph->rigid->body) {
+    if (m.type != SPH_MOTION_FREE) continue;
+    v.insert(v.end(), m.c, m.c + 3);
+    v.insert(v.end(), m.Vf, m.Vf + 3);
+    v.insert(v.end(), m.w, m.w + 3);
+    v.insert(v.end(), m.q, m.q + 4);
+    v.push_back(m.mass);
+    v.insert(v.end(), m.Ib, m.Ib + 6);
+  }
+}
+
+void SPHRigidSetState_Private(SPH sph, const std::vector<PetscReal> &v)
+{
+  size_t k = 0;
+  for (SPHRigidBody_Private &m : sph->rigid->body) {
+    if (m.type != SPH_MOTION_FREE) continue;
+    for (PetscInt d = 0; d < 3; d++) m.c[d] = v[k++];
+    for (PetscInt d = 0; d < 3; d++) m.Vf[d] = v[k++];
+    for (PetscInt d = 0; d < 3; d++) m.w[d] = v[k++];
+    for (PetscInt d = 0; d < 4; d++) m.q[d] = v[k++];
+    m.mass = v[k++];
+    for (PetscInt d = 0; d < 6; d++) m.Ib[d] = v[k++];
+  }
+  sph->rigid->restored = PETSC_TRUE;
 }
 
 /* ---------------------------------------------------------------- reaction */
@@ -510,7 +723,11 @@ PetscErrorCode SPHRigidWriteSummary_Private(SPH sph, FILE *fp)
       fprintf(fp, "], \"%s\": [", cname[c]);
       for (PetscInt k = 0; k < ns; k += every) fprintf(fp, "%s%.10g", k ? ", " : "", (double)rg->hist[(size_t)k * rec + 1 + 6 * s + c]);
     }
-    fprintf(fp, "]}}");
+    fprintf(fp, "]}");
+    if (m.type == SPH_MOTION_FREE)
+      fprintf(fp, ", \"free\": {\"mass\": %.10g, \"centre\": [%.10g, %.10g, %.10g], \"velocity\": [%.10g, %.10g, %.10g], \"angular_velocity\": [%.10g, %.10g, %.10g], \"orientation\": [%.10g, %.10g, %.10g, %.10g]}", (double)m.mass, (double)m.c[0], (double)m.c[1], (double)m.c[2], (double)m.Vf[0], (double)m.Vf[1], (double)m.Vf[2], (double)m.w[0],
+              (double)m.w[1], (double)m.w[2], (double)m.q[0], (double)m.q[1], (double)m.q[2], (double)m.q[3]);
+    fprintf(fp, "}");
   }
   fprintf(fp, "},\n");
   PetscFunctionReturn(0);

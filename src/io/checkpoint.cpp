@@ -294,6 +294,11 @@ PetscErrorCode SPHWriteCheckpoint(SPH sph, const char file[])
   PetscCall(PetscViewerHDF5PushGroup(viewer, "/series"));
   if (!sph->output_times.empty()) PetscCall(WriteArrayOnZero(comm, viewer, "output_times", sph->output_times));
   if (!sph->history.empty()) PetscCall(WriteArrayOnZero(comm, viewer, "history", sph->history));
+  if (SPHRigidStateSize_Private(sph)) { /* free walls: their centre, velocities, orientation, mass and inertia */
+    std::vector<PetscReal> rs;
+    SPHRigidGetState_Private(sph, rs);
+    PetscCall(WriteArrayOnZero(comm, viewer, "rigid", rs));
+  }
   PetscCall(PetscViewerHDF5PopGroup(viewer));
 
   PetscCall(PetscViewerDestroy(&viewer));
@@ -457,6 +462,15 @@ static PetscErrorCode ReadCheckpoint(SPH sph, const char file[], int trailer)
   }
   PetscCall(ReadArrayAll(comm, viewer, file, "/series", "output_times", (PetscInt)nt, sph->output_times));
   PetscCall(ReadArrayAll(comm, viewer, file, "/series", "history", (PetscInt)nh, sph->history));
+  if (SPHRigidStateSize_Private(sph)) {
+    PetscBool              has;
+    std::vector<PetscReal> rs;
+    PetscCall(PetscViewerHDF5HasDataset(viewer, "/series/rigid", &has));
+    PetscCheck(has, comm, PETSC_ERR_FILE_UNEXPECTED, "-sph_restart %s: the case has free walls (-<body>_motion free) but the checkpoint has no state of them", file);
+    PetscCall(ReadArrayAll(comm, viewer, file, "/series", "rigid", SPHRigidStateSize_Private(sph), rs));
+    for (PetscReal v : rs) PetscCheck(std::isfinite(v), comm, PETSC_ERR_FILE_UNEXPECTED, "-sph_restart %s: a free wall's state is not finite: a corrupted checkpoint", file);
+    SPHRigidSetState_Private(sph, rs);
+  }
   {
     /* records of the history: as many values as the file says (format 1: 4, format 2 and early
        format 3: 5), the ones this GSPH records later unknown (NaN) */

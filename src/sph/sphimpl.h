@@ -288,6 +288,10 @@ PETSC_INTERN PetscErrorCode SPHRigidPlace_Private(SPH, PetscReal *, PetscReal, P
 PETSC_INTERN PetscInt       SPHRigidForceBegin_Private(SPH, PetscReal, PetscReal **, const PetscReal **);
 PETSC_INTERN PetscErrorCode SPHRigidForceEnd_Private(SPH, PetscReal);
 PETSC_INTERN PetscErrorCode SPHRigidRecord_Private(SPH);
+PETSC_INTERN PetscErrorCode SPHRigidKick_Private(SPH, PetscReal);
+PETSC_INTERN PetscInt       SPHRigidStateSize_Private(SPH);
+PETSC_INTERN void           SPHRigidGetState_Private(SPH, std::vector<PetscReal> &);
+PETSC_INTERN void           SPHRigidSetState_Private(SPH, const std::vector<PetscReal> &);
 PETSC_INTERN PetscErrorCode SPHRigidWriteSummary_Private(SPH, FILE *);
 PETSC_INTERN void           SPHRigidDestroy_Private(SPH);
 PETSC_INTERN PetscErrorCode SPHBodyResolveFile_Private(SPH, const SPHBody *, const char[], const char[], std::string &); /* case/geometry.cpp */

@@ -123,6 +123,7 @@ static PetscErrorCode TSStep_SPHVerlet(TS ts)
   PetscCall(TSSPHVerletReturn(sph, U));
   PetscCall(SPHComputeRatesVec_Private(sph, t + 0.5 * dt, U, vt->F, SPH_RATES_KICK));
   PetscCall(TSSPHVerletKick(sph, U, dt, vt->F));
+  PetscCall(SPHRigidKick_Private(sph, dt)); /* free walls: Newton-Euler with this kick's reaction */
   PetscCall(TSSPHVerletHalfDrift(sph, U, dt, NULL)); /* x^{n+1} = x^{n+1/2} + dt/2 v^{n+1}: exact */
   PetscCall(TSSPHVerletPlace(sph, U, t + 0.5 * dt, t + dt));
   PetscCall(SPHComputeRatesVec_Private(sph, t + dt, U, vt->Fd, SPH_RATES_DRIFT));

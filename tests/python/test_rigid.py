@@ -105,3 +105,44 @@ def test_body_force_api():
     assert abs(-tank["force"][1] / W - 1) < 0.005
     assert abs(tank["force"][0]) < 1e-9 * W
     assert abs(tank["moment"][2]) < 1e-3 * W * 0.2
+
+
+def test_free_fall_and_spin():
+    """-plate_motion free, touching nothing: the Verlet kick-drift is exact for a constant
+    acceleration, so the centre falls as c0 + v0 t + g t^2/2 and the velocity is v0 + g t to
+    round-off; the spin stays omega0 and the particles sit at c + R(omega0 t)(x0 - c0); the mass and
+    inertia come from the particles (rho_b dp^2 each, I = sum m r^2) and the summary reports them."""
+    w0, v0, g = 3.0, np.array([0.2, 0.5]), np.array([0.0, -9.81])
+    with gsph.Solver(options=case({"plate_motion": "free", "plate_body_density": 800, "plate_velocity": "0.2,0.5", "plate_angular_velocity": w0})) as s:
+        s.setup()
+        _, x0, vv0 = plate_state(s)
+        c0 = x0.mean(axis=0)
+        r0 = x0 - c0
+        assert np.max(np.abs(vv0 - (v0 + w0 * np.stack([-r0[:, 1], r0[:, 0]], axis=1)))) < 1e-14
+        run_to(s, 0.1)
+        t = s.time
+        _, x, v = plate_state(s)
+    c = x.mean(axis=0)
+    ce = c0 + v0 * t + 0.5 * g * t * t
+    assert np.max(np.abs(c - ce)) < 1e-12
+    th = w0 * t
+    R = np.array([[math.cos(th), -math.sin(th)], [math.sin(th), math.cos(th)]])
+    assert np.max(np.abs(x - (ce + r0 @ R.T))) < 1e-12
+    r = x - c
+    ve = v0 + g * t + w0 * np.stack([-r[:, 1], r[:, 0]], axis=1)
+    assert np.max(np.abs(v - ve)) < 1e-12
+
+
+def test_free_body_summary(tmp_path):
+    """The summary's free state: mass = rho_b N dp^2 and, at rest on nothing, a centre that follows g."""
+    path = tmp_path / "s.json"
+    with gsph.Solver(options=case({"plate_motion": "free", "plate_body_density": 800, "sph_end_time": 0.05})) as s:
+        s.solve()
+        n = int(np.sum(s.field("body", copy=True)[:, 0] == 1))
+        s.write_summary(path)
+    import json
+    S = json.load(open(path))
+    fr = S["bodies"]["plate"]["free"]
+    assert abs(fr["mass"] - 800 * n * 0.02**2) < 1e-12 * fr["mass"]
+    assert abs(fr["velocity"][1] - (-9.81 * S["final_time"])) < 1e-12
+    assert fr["orientation"] == [0, 0, 0, 0]

@@ -314,6 +314,13 @@ def cases(A, d, ck, case):
         (pd + ["-paddle_angular_velocity", "inf"], "-paddle_angular_velocity"),
         (pd + ["-ts_type", "rk"], "-paddle_motion ramp with an -angular_velocity needs -ts_type sphverlet"),
         (pd + ["-sph_force_interval", "-2"], "-sph_force_interval -2 must be >= 0"),
+        (gt + ["-gate_motion", "free"], "-gate_motion free needs -gate_mass or -gate_body_density"),
+        (gt + ["-gate_motion", "free", "-gate_mass", "-3"], "-gate_mass -3. must be > 0"),
+        (gt + ["-gate_motion", "free", "-gate_mass", "3"], "-gate_motion free needs -gate_inertia, or -gate_body_density"),
+        (gt + ["-gate_motion", "free", "-gate_mass", "3", "-gate_inertia", "-1"], "-gate_inertia -1. must be > 0"),
+        (gt + ["-gate_motion", "free", "-gate_mass", "3", "-gate_inertia", "1,2"], "-gate_inertia 1,2 has more than the 1 values it takes"),
+        (gt + ["-gate_motion", "free", "-gate_body_density", "500", "-gate_constrain", "x,spin"], "-gate_constrain spin is not one of x, y, rotation"),
+        (gt + ["-gate_motion", "free", "-gate_body_density", "500", "-gate_load", "1,2,3"], "-gate_load 1,2,3 has more than the 2 values it takes"),
         (case("dambreak3d.yaml") + ["-sph_dp", "0.0146", "-sph_max_steps", "3", "-tank_angular_velocity", "1", "-tank_rotation_axis", "0,0,0"] + out, "-tank_rotation_axis (0., 0., 0.) is not a direction"),
     ]:
         add(args, want)

@@ -1248,6 +1248,50 @@ def test_passive_pressure():
         fail("the passive thrust is not within 15% of Rankine's")
 
 
+def test_floating_box():
+    """A free box of density 500 kg/m^3 floating in water (examples/floating_box2d.yaml): its centre
+    settles where Archimedes puts it (draft 0.05 m, the water 0.01 m higher: 0.51 m) within 1 mm, the
+    water then carries its weight (F_y = M g within 1%), it stays upright (|angle| < 0.02 rad);
+    2 ranks agree (centre within 1e-9 m at 0.3 s) and a restart continues bit for bit."""
+    M, g = 10.0, 9.81
+    d = fresh("float")
+    s = os.path.join(d, "summary.json")
+    run(case("floating_box2d.yaml") + ["-sph_end_time", "2.5", "-sph_output_dir", d, "-sph_summary", s, "-sph_output_interval", "0", "-sph_force_interval", "0", "-sph_monitor", "0"], threads=2)
+    S = summary(s)
+    b = S["bodies"]["box"]
+    fr = b["free"]
+    t, fx, fy = body_history(S, "box")
+    late = t > 2.0
+    print("t = %.2f s: centre y %.5f m (Archimedes 0.51000), velocity %.2e m/s, angle %.4f rad, mass %.3f kg/m; F_y over the last 0.5 s %.3f N/m (M g = %.3f)"
+          % (S["final_time"], fr["centre"][1], fr["velocity"][1], fr["orientation"][0], fr["mass"], fy[late].mean(), M * g))
+    if abs(fr["mass"] - M) > 1e-9 or abs(fr["centre"][1] - 0.51) > 1e-3 or abs(fy[late].mean() / (M * g) - 1) > 0.01 or abs(fr["orientation"][0]) > 0.02:
+        fail("the box does not float as Archimedes says")
+    common = ["-sph_end_time", "0.3", "-sph_output_interval", "0.3", "-sph_output_format", "hdf5", "-sph_force_interval", "0", "-sph_monitor", "0"]
+    cen = {}
+    for ranks in (1, 2):
+        d = fresh("float%d" % ranks)
+        s = os.path.join(d, "summary.json")
+        run(case("floating_box2d.yaml") + common + ["-sph_output_dir", d, "-sph_summary", s, "-sph_checkpoint_interval", "300"], ranks=ranks)
+        cen[ranks] = (np.array(summary(s)["bodies"]["box"]["free"]["centre"]), d)
+    dev = np.max(np.abs(cen[2][0] - cen[1][0]))
+    print("2 ranks against 1: centre %.2e m apart" % dev)
+    if dev > 1e-9:
+        fail("2 ranks move the box differently")
+    d = cen[1][1]
+    chk = os.path.join(d, "checkpoint_00000300.h5")
+    if not os.path.exists(chk):
+        fail("no checkpoint %s" % chk)
+    db = fresh("float_restart")
+    run(case("floating_box2d.yaml") + common + ["-sph_output_dir", db, "-sph_restart", chk, "-sph_checkpoint_interval", "300", "-sph_summary", os.path.join(db, "summary.json")])
+    a, bb = state_by_id(last_h5(d)), state_by_id(last_h5(db))
+    for k, name in enumerate(["id", "position", "velocity", "density", "time"]):
+        if not np.array_equal(np.asarray(a[k]), np.asarray(bb[k])):
+            fail("restarted %s differs from the uninterrupted run" % name)
+    if summary(os.path.join(db, "summary.json"))["bodies"]["box"]["free"] != summary(os.path.join(d, "summary.json"))["bodies"]["box"]["free"]:
+        fail("the restarted box's state differs")
+    print("restart from step 300 equals the uninterrupted run bit for bit, the box's state too")
+
+
 def vtk_reader_errors(reader, path):
     """Read path with a VTK XML reader; the errors VTK reports (it prints them, it does not raise)."""
     errors = []
