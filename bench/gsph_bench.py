@@ -16,6 +16,9 @@ order keeps the neighbour data local). Figures per run:
                      and drift loops together make one interaction; once per stage with RK)
   bytes/particle     peak resident memory (all ranks) / N
 
+--blade: the cutting blade of examples/blade2d.yaml (dp = 6.25 mm, 400 steps) moving at 0.1 m/s and
+at rest, 1 and 2 threads and ranks, with the rebuilds of the neighbour lists per step.
+
 --neighbours: the neighbour search alone, on the three blocks of bench/cases/refined_blocks{2,3}d.yaml
 (spacing dp, dp/2, dp/4: two levels of refinement) and on the same blocks with one spacing, each
 with one cell grid of the largest h (-sph_neighbour_classes false, the search before classes) and
@@ -64,6 +67,21 @@ def line(name, s, base=None, cores=1):
         perf["memory_per_particle_bytes"], eff))
     sys.stdout.flush()
     return perf["particle_steps_per_second"]
+
+
+def threads_ranks(a, work, case, cases, steps, rebuilds=False):
+    """Each (name, args) of cases for steps steps on 1 rank x 1 thread, 1 x 2 and 2 x 1, with the
+    efficiency against the first (and the rebuilds of the neighbour lists per step)."""
+    for name, args in cases:
+        args = args + ["-sph_max_steps", steps]
+        s1 = run(a.gsph, case, args, 1, 1, work)
+        base = line("%s, 1 rank x 1 thread" % name, s1)
+        if rebuilds:
+            print("%34s rebuilds %d in %d steps (%.3f per step)" % ("", s1["performance"]["rebuilds"], s1["steps"], s1["performance"]["rebuilds"] / max(1, s1["steps"])))
+        if a.max_threads >= 2:
+            line("%s, 1 rank x 2 threads" % name, run(a.gsph, case, args, 1, 2, work), base, 2)
+        if a.max_ranks >= 2:
+            line("%s, 2 ranks x 1 thread" % name, run(a.gsph, case, args, 2, 1, work), base, 2)
 
 
 def neighbour_run(gsph, case, args, work, info=True):
@@ -124,8 +142,9 @@ def main():
     ap.add_argument("--max-ranks", type=int, default=2)
     ap.add_argument("--max-threads", type=int, default=2)
     ap.add_argument("--sphinxsys-case", action="store_true", help="also time the bar collapse run quoted for SPHinXsys (minutes)")
-    ap.add_argument("--only", action="store_true", help="with --refine, --fos or --sphinxsys-case: only those, not the four standard cases and the size sweep")
+    ap.add_argument("--only", action="store_true", help="with --refine, --blade, --fos or --sphinxsys-case: only those, not the four standard cases and the size sweep")
     ap.add_argument("--refine", action="store_true", help="also a refined case (the 2D aluminium collapse with the right half of the block split at the start) beside the uniform coarse and fine ones, 1 and 2 threads and ranks")
+    ap.add_argument("--blade", action="store_true", help="also the cutting blade (examples/blade2d.yaml) moving and at rest, 1 and 2 threads and ranks")
     ap.add_argument("--fos", action="store_true", help="also time a factor of safety: the 2D ACADS slope at H/20, bisection to 1%%, 1 and 2 threads (minutes)")
     ap.add_argument("--neighbours", action="store_true", help="only the neighbour search: candidates per pair and build time, one h and refined blocks, 2D and 3D")
     ap.add_argument("--baseline", help="with --neighbours: another gsph binary to time the uniform 2D dam break against")
@@ -175,14 +194,16 @@ def main():
                   ("bars refined half", ["-sph_dp", str(dp), "-bars_refine", "region", "-bars_refine_box", "0.1,-1,1,1"]),
                   ("bars uniform dp/2", ["-sph_dp", str(dp / 2)])]
         print("dynamic refinement: the 2D aluminium collapse, %s steps, dp = %g m (refined: the right half of the block at dp/2)" % (steps, dp))
-        for name, args in rcases:
-            args = args + ["-sph_max_steps", steps]
-            s1 = run(a.gsph, "aluminium_bars2d.yaml", args, 1, 1, work)
-            base = line("%s, 1 rank x 1 thread" % name, s1)
-            if a.max_threads >= 2:
-                line("%s, 1 rank x 2 threads" % name, run(a.gsph, "aluminium_bars2d.yaml", args, 1, 2, work), base, 2)
-            if a.max_ranks >= 2:
-                line("%s, 2 ranks x 1 thread" % name, run(a.gsph, "aluminium_bars2d.yaml", args, 2, 1, work), base, 2)
+        threads_ranks(a, work, "aluminium_bars2d.yaml", rcases, steps)
+    if a.blade:
+        # a moving body (issue 12): the cutting blade of examples/blade2d.yaml against the same case
+        # with the blade at rest; the rebuilds per step are the skin's (the blade moves 0.1 m/s)
+        dp = 0.0125 if q else 0.00625
+        steps = "200" if q else "400"
+        bcases = [("blade moving", ["-sph_dp", str(dp), "-blade_motion", "constant", "-blade_motion_ramp_time", "0"]),
+                  ("blade at rest", ["-sph_dp", str(dp), "-blade_motion", "constant", "-blade_velocity", "0,0", "-blade_motion_ramp_time", "0"])]
+        print("moving body: the 2D cutting blade, %s steps, dp = %g m (moving: 0.1 m/s from the start)" % (steps, dp))
+        threads_ranks(a, work, "blade2d.yaml", bcases, steps, rebuilds=True)
     if a.fos:
         # time to a factor of safety (issue 11): examples/acads_slope2d.yaml, 2680 particles, trials of 8 s
         # under kinetic damping, bracket 0.8..1.3 bisected to 1% (8 trials), no output, no final run

@@ -146,3 +146,56 @@ def test_free_body_summary(tmp_path):
     assert abs(fr["mass"] - 800 * n * 0.02**2) < 1e-12 * fr["mass"]
     assert abs(fr["velocity"][1] - (-9.81 * S["final_time"])) < 1e-12
     assert fr["orientation"] == [0, 0, 0, 0]
+
+
+def case3d(extra=None):
+    """Water at rest in a 3D tank, and a plate (a wall block) above it that touches nothing."""
+    o = {"sph_dim": 3, "sph_dp": 0.04, "sph_h_factor": 1.3, "sph_end_time": 1, "sph_monitor": 0, "sph_output_interval": 0,
+         "sph_domain_lower": "-0.3,-0.3,-0.3", "sph_domain_upper": "0.8,0.8,1.2", "sph_gravity": "0,0,-9.81", "sph_av_alpha": 0.1,
+         "sph_bodies": "water,plate,tank",
+         "water_type": "fluid", "water_lower": "0,0,0", "water_upper": "0.4,0.4,0.16", "water_density": 1000, "water_sound_speed": 20, "water_hydrostatic": 1,
+         "tank_type": "wall", "tank_shape": "tank", "tank_lower": "0,0,0", "tank_upper": "0.4,0.4,0.3", "tank_density": 1000,
+         "plate_type": "wall", "plate_lower": "0.1,0.1,0.6", "plate_upper": "0.3,0.22,0.68", "plate_density": 1000}
+    o.update(extra or {})
+    return o
+
+
+def rodrigues(a, th):
+    a = np.asarray(a, float) / np.linalg.norm(a)
+    K = np.array([[0, -a[2], a[1]], [a[2], 0, -a[0]], [-a[1], a[0], 0]])
+    return np.eye(3) + math.sin(th) * K + (1 - math.cos(th)) * K @ K
+
+
+def test_rotation_3d():
+    """3D: a plate turning at omega about a tilted axis through its centre sits at
+    c + R(omega t)(x0 - c) (Rodrigues, written here) within 1e-12 m, velocities omega a x r."""
+    axis, w = np.array([1.0, 2.0, 2.0]) / 3.0, 2.5
+    c = np.array([0.2, 0.16, 0.64])
+    with gsph.Solver(options=case3d({"plate_angular_velocity": w, "plate_rotation_axis": "1,2,2", "plate_rotation_centre": "0.2,0.16,0.64"})) as s:
+        s.setup()
+        _, x0, _ = plate_state(s)
+        run_to(s, 0.05)
+        t = s.time
+        _, x, v = plate_state(s)
+    R = rodrigues(axis, w * t)
+    assert np.max(np.abs(x - (c + (x0 - c) @ R.T))) < 1e-12
+    assert np.max(np.abs(v - np.cross(w * axis, x - c))) < 1e-12
+    assert w * t > 0.05
+
+
+def test_free_spin_3d():
+    """3D free body in flight: spinning about a principal axis of its inertia (the block's z) the
+    gyroscopic term is zero, so omega stays and the block turns by omega t about z through its
+    centre, which falls as c0 + g t^2/2; mass and the principal inertia from the particles."""
+    w = 4.0
+    with gsph.Solver(options=case3d({"plate_motion": "free", "plate_body_density": 700, "plate_angular_velocity": w})) as s:
+        s.setup()
+        _, x0, _ = plate_state(s)
+        c0 = x0.mean(axis=0)
+        run_to(s, 0.05)
+        t = s.time
+        _, x, v = plate_state(s)
+    ce = c0 + np.array([0, 0, -0.5 * 9.81 * t * t])
+    R = rodrigues([0, 0, 1], w * t)
+    assert np.max(np.abs(x - (ce + (x0 - c0) @ R.T))) < 1e-12
+    assert np.max(np.abs(v - (np.array([0, 0, -9.81 * t]) + np.cross([0, 0, w], x - ce)))) < 1e-12

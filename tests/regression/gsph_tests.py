@@ -1084,6 +1084,15 @@ def test_restart():
         print("%d rank(s): restart from step 80 equals the uninterrupted run at step 160 bit for bit (t = %.17g)" % (ranks, a[4]))
 
 
+def same_state(da, db):
+    """The last outputs of an uninterrupted run (da) and of its restart (db) are equal bit for bit; their time."""
+    a, b = state_by_id(last_h5(da)), state_by_id(last_h5(db))
+    for k, name in enumerate(["id", "position", "velocity", "density", "time"]):
+        if not np.array_equal(np.asarray(a[k]), np.asarray(b[k])):
+            fail("restarted %s differs from the uninterrupted run" % name)
+    return a[4]
+
+
 def body_field(f):
     with h5py.File(f, "r") as h:
         return np.asarray(h["/particle_fields/body"]).ravel().astype(np.int64), np.asarray(h["/particle_fields/id"]).ravel().astype(np.int64)
@@ -1174,11 +1183,8 @@ def test_rigid_motion():
         fail("no checkpoint %s" % chk)
     db = fresh("paddle_restart")
     run(case("paddle2d.yaml") + common + ["-sph_output_dir", db, "-sph_restart", chk, "-sph_checkpoint_interval", "200"])
-    a, b = state_by_id(last_h5(d)), state_by_id(last_h5(db))
-    for k, name in enumerate(["id", "position", "velocity", "density", "time"]):
-        if not np.array_equal(np.asarray(a[k]), np.asarray(b[k])):
-            fail("restarted %s differs from the uninterrupted run" % name)
-    print("restart from step 200 equals the uninterrupted run bit for bit (t = %.17g)" % a[4])
+    t = same_state(d, db)
+    print("restart from step 200 equals the uninterrupted run bit for bit (t = %.17g)" % t)
 
 
 def body_history(S, name):
@@ -1283,10 +1289,7 @@ def test_floating_box():
         fail("no checkpoint %s" % chk)
     db = fresh("float_restart")
     run(case("floating_box2d.yaml") + common + ["-sph_output_dir", db, "-sph_restart", chk, "-sph_checkpoint_interval", "300", "-sph_summary", os.path.join(db, "summary.json")])
-    a, bb = state_by_id(last_h5(d)), state_by_id(last_h5(db))
-    for k, name in enumerate(["id", "position", "velocity", "density", "time"]):
-        if not np.array_equal(np.asarray(a[k]), np.asarray(bb[k])):
-            fail("restarted %s differs from the uninterrupted run" % name)
+    same_state(d, db)
     if summary(os.path.join(db, "summary.json"))["bodies"]["box"]["free"] != summary(os.path.join(d, "summary.json"))["bodies"]["box"]["free"]:
         fail("the restarted box's state differs")
     print("restart from step 300 equals the uninterrupted run bit for bit, the box's state too")
