@@ -90,6 +90,20 @@ void SPHRigidDestroy_Private(SPH sph)
 
 /* ---------------------------------------------------------------- kinematics */
 
+/* Column c of a motion table at time t: piecewise linear through its rows, held at the first row
+   before them and at the last after. */
+static PetscReal TableValue(const SPHRigidBody_Private &m, PetscInt c, PetscReal t)
+{
+  const PetscInt   nc = m.ncol, nr = (PetscInt)(m.table.size() / nc);
+  const PetscReal *T  = m.table.data();
+  if (t <= T[0]) return T[c];
+  if (t >= T[(nr - 1) * nc]) return T[(nr - 1) * nc + c];
+  PetscInt k = 0;
+  while (T[(k + 1) * nc] <= t) k++;
+  const PetscReal *a = T + k * nc, *b = a + nc;
+  return a[c] + (t - a[0]) / (b[0] - a[0]) * (b[c] - a[c]);
+}
+
 /* V(t) and omega(t) of a motion law; their integrals C(t) and Theta(t) from 0. */
 static void MotionVelocity(const SPHRigidBody_Private &m, PetscInt dim, PetscReal t, PetscReal V[3], PetscReal *w)
 {
@@ -102,22 +116,8 @@ static void MotionVelocity(const SPHRigidBody_Private &m, PetscInt dim, PetscRea
     for (PetscInt d = 0; d < dim; d++) V[d] = s * m.V[d];
     *w = s * m.omega;
   } else {
-    const PetscInt   nc = m.ncol, nr = (PetscInt)(m.table.size() / nc);
-    const PetscReal *T  = m.table.data();
-    PetscInt         k  = 0;
-    if (t <= T[0]) k = -1;
-    else if (t >= T[(nr - 1) * nc]) k = nr - 1;
-    else
-      while (T[(k + 1) * nc] <= t) k++;
-    if (k < 0 || k == nr - 1) {
-      const PetscReal *row = T + (k < 0 ? 0 : k) * nc;
-      for (PetscInt d = 0; d < dim; d++) V[d] = row[1 + d];
-      *w = row[1 + dim];
-    } else {
-      const PetscReal *a = T + k * nc, *b = a + nc, s = (t - a[0]) / (b[0] - a[0]);
-      for (PetscInt d = 0; d < dim; d++) V[d] = a[1 + d] + s * (b[1 + d] - a[1 + d]);
-      *w = a[1 + dim] + s * (b[1 + dim] - a[1 + dim]);
-    }
+    for (PetscInt d = 0; d < dim; d++) V[d] = TableValue(m, 1 + d, t);
+    *w = TableValue(m, 1 + dim, t);
   }
 }
 
@@ -126,19 +126,11 @@ static PetscReal TableIntegral(const SPHRigidBody_Private &m, PetscInt c, PetscR
 {
   const PetscInt   nc = m.ncol, nr = (PetscInt)(m.table.size() / nc);
   const PetscReal *T  = m.table.data();
-  const auto       value = [&](PetscReal s) { /* the column's value at s */
-    if (s <= T[0]) return T[c];
-    if (s >= T[(nr - 1) * nc]) return T[(nr - 1) * nc + c];
-    PetscInt k = 0;
-    while (T[(k + 1) * nc] <= s) k++;
-    const PetscReal *a = T + k * nc, *b = a + nc;
-    return a[c] + (s - a[0]) / (b[0] - a[0]) * (b[c] - a[c]);
-  };
   /* the integral over [0, t] split at the rows: a trapezoid on each piece is exact */
   PetscReal sum = 0, lo = 0;
   for (PetscInt k = 0; k <= nr && lo < t; k++) {
     const PetscReal hi = k < nr ? PetscMin(PetscMax(T[k * nc], lo), t) : t;
-    if (hi > lo) sum += 0.5 * (hi - lo) * (value(lo) + value(hi));
+    if (hi > lo) sum += 0.5 * (hi - lo) * (TableValue(m, c, lo) + TableValue(m, c, hi));
     lo = PetscMax(lo, hi);
   }
   return sum;
