@@ -603,8 +603,8 @@ void SPHRigidSetState_Private(SPH sph, const std::vector<PetscReal> &v)
 
 /* ---------------------------------------------------------------- reaction */
 
-/* Before a kick at time t: the per-particle rows (owned x slots x 6, zeroed by the pass) and the
-   reference points. Returns the slot count (0: no wall body). */
+/* Before a kick at time t: the per-particle rows (owned x slots x 6), zeroed, and the reference
+   points. Returns the slot count (0: no wall body). */
 PetscInt SPHRigidForceBegin_Private(SPH sph, PetscReal t, PetscReal **Rw, const PetscReal **cref)
 {
   SPHRigid_Private *rg = sph->rigid;
@@ -612,7 +612,7 @@ PetscInt SPHRigidForceBegin_Private(SPH sph, PetscReal t, PetscReal **Rw, const 
   *cref                = NULL;
   if (!rg || rg->walls.empty()) return 0;
   const PetscInt nw = (PetscInt)rg->walls.size();
-  rg->Rw.resize((size_t)sph->nown * nw * 6);
+  rg->Rw.assign((size_t)sph->nown * nw * 6, 0.0);
   for (PetscInt s = 0; s < nw; s++) Centre(sph, rg->walls[s], t, &rg->cref[3 * s]);
   *Rw   = rg->Rw.data();
   *cref = rg->cref.data();

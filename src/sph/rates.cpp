@@ -155,7 +155,7 @@ struct FluidPass {
   PetscReal           *F;
   PetscInt             bs;
   PetscReal            alpha, beta, damp, delta, g[3];
-  PetscReal           *Rw;   /* the wall reaction rows (kick phases), NULL: none */
+  PetscReal           *Rw;   /* the wall reaction rows (kick phases, zeroed before the sweep), NULL: none */
   const PetscReal     *cref;
   PetscInt             nw;
 
@@ -172,8 +172,6 @@ struct FluidPass {
     L.qi = Q + (size_t)i * Q_BASE;
     L.bi = &bp[B[i]];
     ClearRates<DIM, PHASE>(L.qi, L.bi, bs, F + (size_t)i * bs);
-    if (Rw)
-      for (PetscInt k = 0; k < 6 * nw; k++) Rw[(size_t)i * 6 * nw + k] = 0.0;
     if (L.bi->kind != SPH_BODY_FLUID) return false;
     L.rhoi   = L.qi[Q_RHO];
     L.pri    = L.qi[Q_PR];
@@ -297,7 +295,7 @@ struct SolidPass {
   PetscReal            alpha, beta, damp, g[3], aeps, an, xi;
   PetscBool            correct, symav;
   Kernel               kernel;
-  PetscReal           *Rw;   /* the wall reaction rows (kick phases), NULL: none */
+  PetscReal           *Rw;   /* the wall reaction rows (kick phases, zeroed before the sweep), NULL: none */
   const PetscReal     *cref;
   PetscInt             nw;
 
@@ -316,8 +314,6 @@ struct SolidPass {
     L.bi = &bp[B[i]];
     PetscReal *fi = F + (size_t)i * bs;
     ClearRates<DIM, PHASE>(L.qi, L.bi, bs, fi);
-    if (Rw)
-      for (PetscInt k = 0; k < 6 * nw; k++) Rw[(size_t)i * 6 * nw + k] = 0.0;
     if (PHASE != SPH_RATES_KICK)
       for (PetscInt d = 0; d < DIM; d++) fi[SPH_UOFF(DIM) + d] = L.qi[Q_V + d]; /* displacement */
     if (L.bi->kind == SPH_BODY_WALL) return false;
