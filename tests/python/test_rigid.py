@@ -3,6 +3,7 @@ piecewise-linear velocity table and a ramp exactly (its displacement the exact i
 computed here with numpy), turns about its centre by the integrated angle, and the force API reports
 the material's force on each wall body (zero on a wall that touches nothing, Newton's third law
 against the weight at rest)."""
+import json
 import math
 
 import numpy as np
@@ -140,7 +141,6 @@ def test_free_body_summary(tmp_path):
         s.solve()
         n = int(np.sum(s.field("body", copy=True)[:, 0] == 1))
         s.write_summary(path)
-    import json
     S = json.load(open(path))
     fr = S["bodies"]["plate"]["free"]
     assert abs(fr["mass"] - 800 * n * 0.02**2) < 1e-12 * fr["mass"]
