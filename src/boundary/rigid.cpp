@@ -36,6 +36,8 @@
 #include "../sph/sphimpl.h"
 #include "../io/io.h"
 #include <Eigen/Dense>
+#include <algorithm>
+#include <omp.h>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -65,7 +67,7 @@ struct SPHRigidBody_Private {
 struct SPHRigid_Private {
   std::vector<SPHRigidBody_Private> body;  /* per body (walls only are used) */
   std::vector<PetscInt>             walls; /* wall slot -> body */
-  std::vector<PetscReal>            Rw;    /* owned particles x slots x 6: their wall pairs' reaction */
+  std::vector<std::vector<SPHWallReaction_Private>> Rw; /* per thread: the kick's particle reactions */
   std::vector<PetscReal>            cref;  /* slots x 3: the reference points at the force's time */
   std::vector<PetscReal>            force; /* slots x 6: F(3), M(3) of the last kick */
   PetscReal                         tforce = 0;
@@ -603,33 +605,42 @@ void SPHRigidSetState_Private(SPH sph, const std::vector<PetscReal> &v)
 
 /* ---------------------------------------------------------------- reaction */
 
-/* Before a kick at time t: the per-particle rows (owned x slots x 6), zeroed, and the reference
+/* Before a kick at time t: one empty list of particle reactions per thread, and the reference
    points. Returns the slot count (0: no wall body). */
-PetscInt SPHRigidForceBegin_Private(SPH sph, PetscReal t, PetscReal **Rw, const PetscReal **cref)
+PetscInt SPHRigidForceBegin_Private(SPH sph, PetscReal t, std::vector<SPHWallReaction_Private> **Rw, const PetscReal **cref)
 {
   SPHRigid_Private *rg = sph->rigid;
   *Rw                  = NULL;
   *cref                = NULL;
   if (!rg || rg->walls.empty()) return 0;
   const PetscInt nw = (PetscInt)rg->walls.size();
-  rg->Rw.assign((size_t)sph->nown * nw * 6, 0.0);
+  rg->Rw.resize((size_t)omp_get_max_threads());
+  for (auto &l : rg->Rw) l.clear(); /* keeps the capacity: no allocation after the first kicks */
   for (PetscInt s = 0; s < nw; s++) Centre(sph, rg->walls[s], t, &rg->cref[3 * s]);
   *Rw   = rg->Rw.data();
   *cref = rg->cref.data();
   return nw;
 }
 
-/* After the kick: the rows summed in particle order, then over the ranks. */
+/* After the kick: the particles' reactions summed in particle order (a particle's entries lie
+   together, in its neighbour order, in the list of the thread that swept it; the merge is stable),
+   so that any thread count gives the same bits; then over the ranks. */
 PetscErrorCode SPHRigidForceEnd_Private(SPH sph, PetscReal t)
 {
   SPHRigid_Private *rg = sph->rigid;
 
   PetscFunctionBegin;
   if (!rg || rg->walls.empty()) PetscFunctionReturn(0);
-  const PetscInt         nw = (PetscInt)rg->walls.size(), nc = nw * 6;
-  std::vector<PetscReal> loc(nc, 0.0);
-  for (PetscInt i = 0; i < sph->nown; i++)
-    for (PetscInt k = 0; k < nc; k++) loc[k] += rg->Rw[(size_t)i * nc + k];
+  const PetscInt                       nw = (PetscInt)rg->walls.size(), nc = nw * 6;
+  std::vector<PetscReal>               loc(nc, 0.0);
+  std::vector<SPHWallReaction_Private> all;
+  size_t                               n = 0;
+  for (const auto &l : rg->Rw) n += l.size();
+  all.reserve(n);
+  for (const auto &l : rg->Rw) all.insert(all.end(), l.begin(), l.end());
+  std::stable_sort(all.begin(), all.end(), [](const SPHWallReaction_Private &a, const SPHWallReaction_Private &b) { return a.i < b.i; });
+  for (const auto &e : all)
+    for (PetscInt k = 0; k < 6; k++) loc[6 * e.slot + k] += e.f[k];
   PetscCall(MPIU_Allreduce(loc.data(), rg->force.data(), (PetscMPIInt)nc, MPIU_REAL, MPIU_SUM, PetscObjectComm((PetscObject)sph)));
   rg->tforce     = t;
   rg->have_force = PETSC_TRUE;

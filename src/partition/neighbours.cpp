@@ -343,6 +343,35 @@ static PetscInt64 ListedInside(SPH sph)
   return inside;
 }
 
+/* The wall sub-lists: for each owned particle, the wall particles of its list, in the list's order
+   (CSR). The kick walks them apart from the main sum for the reaction on the walls (src/sph/rates.cpp),
+   so that neither the main loop nor a second scan of the whole list pays for it. Empty without walls. */
+static void WallNeighbours(SPH sph)
+{
+  const PetscInt  n = sph->nown, *off = sph->nbr_off.data(), *nb = sph->nbr_idx.data(), *B = sph->B.data();
+  PetscBool       walls = PETSC_FALSE;
+  for (PetscInt b = 0; b < sph->nbodies; b++) walls = (PetscBool)(walls || sph->bparams[b].kind == SPH_BODY_WALL);
+  sph->nbr_woff.assign(walls ? (size_t)n + 1 : 0, 0);
+  sph->nbr_widx.clear();
+  if (!walls) return;
+  PetscInt *wo = sph->nbr_woff.data();
+#pragma omp parallel for schedule(static)
+  for (PetscInt i = 0; i < n; i++) {
+    PetscInt c = 0;
+    for (PetscInt k = off[i]; k < off[i + 1]; k++) c += sph->bparams[B[nb[k]]].kind == SPH_BODY_WALL;
+    wo[i + 1] = c;
+  }
+  for (PetscInt i = 0; i < n; i++) wo[i + 1] += wo[i];
+  sph->nbr_widx.resize((size_t)wo[n]);
+  PetscInt *wi = sph->nbr_widx.data();
+#pragma omp parallel for schedule(static)
+  for (PetscInt i = 0; i < n; i++) {
+    PetscInt c = wo[i];
+    for (PetscInt k = off[i]; k < off[i + 1]; k++)
+      if (sph->bparams[B[nb[k]]].kind == SPH_BODY_WALL) wi[c++] = nb[k];
+  }
+}
+
 PetscErrorCode SPHNeighboursBuild_Private(SPH sph)
 {
   HClass     cls[SPH_NBR_MAX_CLASSES];
@@ -357,6 +386,7 @@ PetscErrorCode SPHNeighboursBuild_Private(SPH sph)
   else PetscCall(BuildClasses(sph, cls, nc, &cand));
   sph->nbr_nclass     = nc;
   sph->nbr_candidates = cand;
+  WallNeighbours(sph);
   PetscCall(PetscLogEventEnd(SPH_Neighbours, 0, 0, 0, 0));
   PetscCall(PetscInfoEnabled(SPH_CLASSID, &info));
   if (info) {

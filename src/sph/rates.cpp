@@ -20,6 +20,7 @@
 #include "sphimpl.h"
 #include "traverse.h"
 #include "../material/models.h"
+#include <omp.h>
 
 /* What a particle's neighbours read of it, packed in one record so the pair loop streams one
    array: x(3) v(3) rho p/rho^2 c h m v_eff(3) kind pad (128 bytes); solid cases add the stress over
@@ -126,23 +127,59 @@ static inline void ClearRates(const PetscReal *qi, const SPHBodyParams *bi, Pets
   for (PetscInt d = DIM; d < bs; d++) fi[d] = 0.0;
 }
 
-/* The reaction on the walls (src/boundary/rigid.cpp): a wall pair's contribution ai to dv_i/dt
-   puts -m_i ai on the wall body of particle j, with its moment about the body's reference point.
-   Rwi: particle i's row (slots x 6), cref: slots x 3. */
-template <int DIM>
-static inline void AddWallReaction(PetscReal *Rwi, const PetscReal *cref, PetscInt slot, const PetscReal *xj, PetscReal mi, const PetscReal ai[])
-{
-  PetscReal       *r = Rwi + 6 * slot, f[3] = {0, 0, 0}, a[3] = {0, 0, 0};
-  const PetscReal *c = cref + 3 * slot;
-  for (PetscInt d = 0; d < DIM; d++) {
-    f[d] = -mi * ai[d];
-    a[d] = xj[d] - c[d];
-    r[d] += f[d];
+/* The reaction on the walls (src/boundary/rigid.cpp): a wall pair's contribution a_ij to dv_i/dt
+   puts -m_i a_ij on the wall body of particle j, with its moment (x_j - c) x (-m_i a_ij) about the
+   body's reference point c. The pair loop sums a run of particle i's pairs with one wall body in
+   registers (Local), unscaled, and appends it to its thread's list when the body changes and in
+   finish(): no per-particle rows to zero and sum (48 bytes per particle and wall body). The pairs
+   with walls are walked apart from the main sum (the traversal's walk of the wall sub-lists,
+   src/sph/traverse.h). */
+struct WallReaction {
+  std::vector<SPHWallReaction_Private> *out; /* per thread; NULL: no wall body or not a kick */
+  const PetscReal                      *cref;
+  const PetscInt                       *woff; /* owned: the wall sub-lists (src/partition/neighbours.cpp) */
+  bool Wants(PetscInt i) const { return out && woff[i + 1] > woff[i]; }
+  struct Acc {
+    PetscReal s[6]; /* sum a_ij and sum (x_j - c) x a_ij over the run's pairs */
+    PetscInt  slot; /* the run's wall body; -1: none */
+  };
+  static void Start(Acc &A)
+  {
+    A.slot = -1;
+    for (PetscInt k = 0; k < 6; k++) A.s[k] = 0;
   }
-  r[3] += a[1] * f[2] - a[2] * f[1];
-  r[4] += a[2] * f[0] - a[0] * f[2];
-  r[5] += a[0] * f[1] - a[1] * f[0];
-}
+  void Flush(Acc &A, PetscInt i, PetscReal mi) const
+  {
+    SPHWallReaction_Private e;
+    e.i    = i;
+    e.slot = A.slot;
+    for (PetscInt k = 0; k < 6; k++) e.f[k] = -mi * A.s[k];
+    out[omp_get_thread_num()].push_back(e);
+    A.slot = -1;
+  }
+  template <int DIM>
+  void Add(Acc &A, PetscInt i, PetscInt slot, const PetscReal *xj, PetscReal mi, const PetscReal ai[3]) const
+  {
+    if (slot != A.slot) {
+      if (A.slot >= 0) Flush(A, i, mi);
+      A.slot = slot;
+      for (PetscInt k = 0; k < 6; k++) A.s[k] = 0;
+    }
+    const PetscReal *c = cref + 3 * slot;
+    PetscReal        a[3] = {0, 0, 0};
+    for (PetscInt d = 0; d < DIM; d++) {
+      a[d] = xj[d] - c[d];
+      A.s[d] += ai[d];
+    }
+    A.s[3] += a[1] * ai[2] - a[2] * ai[1];
+    A.s[4] += a[2] * ai[0] - a[0] * ai[2];
+    A.s[5] += a[0] * ai[1] - a[1] * ai[0];
+  }
+  void Finish(Acc &A, PetscInt i, PetscReal mi) const
+  {
+    if (A.slot >= 0) Flush(A, i, mi);
+  }
+};
 
 /* Fluid particles: continuity, momentum with pressure and artificial viscosity, delta-SPH. */
 template <int DIM, int PHASE>
@@ -155,15 +192,15 @@ struct FluidPass {
   PetscReal           *F;
   PetscInt             bs;
   PetscReal            alpha, beta, damp, delta, g[3];
-  PetscReal           *Rw;   /* the wall reaction rows (kick phases, zeroed before the sweep), NULL: none */
-  const PetscReal     *cref;
-  PetscInt             nw;
+  WallReaction         react; /* kick phases with wall bodies (react.out != NULL) */
 
   struct Local {
     const PetscReal     *qi;
     const SPHBodyParams *bi;
     PetscReal            rhoi, pri, ci, dcoef, acc[3], drho;
+    WallReaction::Acc    R;
   };
+  static constexpr bool kWalls = PHASE != SPH_RATES_DRIFT; /* the reaction on the walls */
   bool wantsW() const { return false; }
   bool accept(PetscInt, PetscInt) const { return true; }
   bool done(const Local &) const { return false; }
@@ -181,7 +218,21 @@ struct FluidPass {
     L.drho   = 0;
     return true;
   }
-  void pair(PetscInt i, const gsph::Pair<DIM> &p, Local &L) const
+  /* the pair's pressure and viscous acceleration of i: s x_ij */
+  PetscReal Momentum(const gsph::Pair<DIM> &p, const Local &L) const
+  {
+    const PetscReal *qi = L.qi, *qj = p.rec;
+    const PetscReal  rhoj = qj[Q_RHO], hij = p.hij;
+    PetscReal        ver = 0;
+    for (PetscInt d = 0; d < DIM; d++) ver += (qi[Q_V + d] - qj[Q_VE + d]) * p.r[d];
+    PetscReal pt = L.pri + qj[Q_PR];
+    if (ver < 0) {
+      const PetscReal mu = hij * ver / (p.r2 + 0.01 * hij * hij);
+      pt += (-alpha * 0.5 * (L.ci + qj[Q_C]) * mu + beta * mu * mu) / (0.5 * (L.rhoi + rhoj));
+    }
+    return -qj[Q_M] * pt * p.F;
+  }
+  void pair(PetscInt, const gsph::Pair<DIM> &p, Local &L) const
   {
     const PetscReal *qi = L.qi, *qj = p.rec;
     const PetscReal  mj = qj[Q_M], rhoj = qj[Q_RHO], hij = p.hij, Fij = p.F;
@@ -196,26 +247,30 @@ struct FluidPass {
       }
     }
     if (PHASE == SPH_RATES_ALL || PHASE == SPH_RATES_KICK) {
-      PetscReal ver = 0;
-      for (PetscInt d = 0; d < DIM; d++) ver += (qi[Q_V + d] - qj[Q_VE + d]) * p.r[d];
-      PetscReal pt = L.pri + qj[Q_PR];
-      if (ver < 0) {
-        const PetscReal mu = hij * ver / (p.r2 + 0.01 * hij * hij);
-        pt += (-alpha * 0.5 * (L.ci + qj[Q_C]) * mu + beta * mu * mu) / (0.5 * (L.rhoi + rhoj));
-      }
-      const PetscReal s = -mj * pt * Fij;
+      const PetscReal s = Momentum(p, L);
       for (PetscInt d = 0; d < DIM; d++) L.acc[d] += s * p.r[d];
-      if (Rw && qj[Q_KIND] == (PetscReal)SPH_BODY_WALL) {
-        PetscReal ai[3] = {0, 0, 0};
-        for (PetscInt d = 0; d < DIM; d++) ai[d] = s * p.r[d];
-        AddWallReaction<DIM>(Rw + (size_t)i * 6 * nw, cref, bp[B[p.j]].wslot, qj + Q_X, qi[Q_M], ai);
-      }
     }
+  }
+  bool walls(PetscInt, Local &L) const
+  {
+    if (!react.out) return false;
+    WallReaction::Start(L.R);
+    return true;
+  }
+  void pairWall(PetscInt i, const gsph::Pair<DIM> &p, Local &L) const
+  {
+    const PetscReal s     = Momentum(p, L);
+    PetscReal       ai[3] = {0, 0, 0};
+    for (PetscInt d = 0; d < DIM; d++) ai[d] = s * p.r[d];
+    react.Add<DIM>(L.R, i, bp[B[p.j]].wslot, p.rec + Q_X, L.qi[Q_M], ai);
   }
   PetscReal finish(PetscInt i, Local &L) const
   {
     PetscReal *fi = F + (size_t)i * bs, a2 = 0;
-    if (PHASE == SPH_RATES_ALL || PHASE == SPH_RATES_KICK) a2 = StoreAcceleration<DIM>(L.acc, g, damp, L.qi + Q_V, fi + DIM);
+    if (PHASE == SPH_RATES_ALL || PHASE == SPH_RATES_KICK) {
+      a2 = StoreAcceleration<DIM>(L.acc, g, damp, L.qi + Q_V, fi + DIM);
+      if (react.Wants(i)) react.Finish(L.R, i, L.qi[Q_M]);
+    }
     if (PHASE != SPH_RATES_KICK) fi[2 * DIM] = L.drho;
     return a2;
   }
@@ -295,15 +350,15 @@ struct SolidPass {
   PetscReal            alpha, beta, damp, g[3], aeps, an, xi;
   PetscBool            correct, symav;
   Kernel               kernel;
-  PetscReal           *Rw;   /* the wall reaction rows (kick phases, zeroed before the sweep), NULL: none */
-  const PetscReal     *cref;
-  PetscInt             nw;
+  WallReaction         react; /* kick phases with wall bodies (react.out != NULL) */
 
   struct Local {
     const PetscReal     *qi, *ui;
     const SPHBodyParams *bi;
     PetscReal            vi[DIM], rhoi, ci, acc[3], drho, L[3][3], G[3][3];
+    WallReaction::Acc    R;
   };
+  static constexpr bool kWalls = PHASE != SPH_RATES_DRIFT; /* the reaction on the walls */
   bool wantsW() const { return aeps > 0; }
   bool accept(PetscInt, PetscInt) const { return true; }
   bool done(const Local &) const { return false; }
@@ -326,12 +381,35 @@ struct SolidPass {
       for (PetscInt b = 0; b < 3; b++) L.L[a][b] = L.G[a][b] = 0;
     return true;
   }
-  void pair(PetscInt i, const gsph::Pair<DIM> &p, Local &L) const
+  /* the pair's stress, artificial viscosity and artificial stress acceleration of i */
+  void Momentum(const gsph::Pair<DIM> &p, const Local &L, PetscReal ai[3]) const
   {
     /* Voigt index of the tensor component (a, b): xx yy zz xy yz xz */
     static const int vi[3][3] = {{0, 3, 5}, {3, 1, 4}, {5, 4, 2}};
     const PetscReal *qi = L.qi, *qj = p.rec;
-    const PetscReal  hij = p.hij, Fij = p.F, mj = qj[Q_M], rhoj = qj[Q_RHO], Vj = mj / rhoj;
+    const PetscReal  hij = p.hij, Fij = p.F, mj = qj[Q_M], rhoj = qj[Q_RHO];
+    PetscReal        ver = 0;
+    for (PetscInt a = 0; a < DIM; a++) ver += (L.vi[a] - qj[Q_VE + a]) * p.r[a];
+    PetscReal Pi = 0;
+    if (ver < 0 || symav) { /* solids: the linear term also damps separating pairs (a viscosity, see above) */
+      const PetscReal mu = hij * ver / (p.r2 + 0.01 * hij * hij);
+      Pi = (-alpha * 0.5 * (L.ci + qj[Q_C]) * mu + (ver < 0 ? beta * mu * mu : 0.0)) / (0.5 * (L.rhoi + rhoj));
+    }
+    PetscReal fn = 0;
+    if (aeps > 0) { /* artificial stress, f = W(r)/W(dp) */
+      const PetscReal dpij = 0.5 * (qi[lay.dp] + qj[lay.dp]);
+      fn = PetscPowReal(p.W / kernel.W(dpij, hij), an);
+    }
+    for (PetscInt a = 0; a < DIM; a++) {
+      PetscReal sr = -Pi * p.r[a];
+      for (PetscInt b = 0; b < DIM; b++) sr += (qi[lay.sig + vi[a][b]] + qj[lay.sig + vi[a][b]] + (aeps > 0 ? fn * (qi[lay.art + vi[a][b]] + qj[lay.art + vi[a][b]]) : 0.0)) * p.r[b];
+      ai[a] = mj * sr * Fij;
+    }
+  }
+  void pair(PetscInt, const gsph::Pair<DIM> &p, Local &L) const
+  {
+    const PetscReal *qi = L.qi, *qj = p.rec;
+    const PetscReal  Fij = p.F, mj = qj[Q_M], rhoj = qj[Q_RHO], Vj = mj / rhoj;
     if (PHASE != SPH_RATES_KICK) {
       PetscReal vr = 0;
       for (PetscInt a = 0; a < DIM; a++) {
@@ -344,26 +422,9 @@ struct SolidPass {
       L.drho += mj * vr * Fij;
     }
     if (PHASE == SPH_RATES_ALL || PHASE == SPH_RATES_KICK) {
-      PetscReal ver = 0;
-      for (PetscInt a = 0; a < DIM; a++) ver += (L.vi[a] - qj[Q_VE + a]) * p.r[a];
-      PetscReal Pi = 0;
-      if (ver < 0 || symav) { /* solids: the linear term also damps separating pairs (a viscosity, see above) */
-        const PetscReal mu = hij * ver / (p.r2 + 0.01 * hij * hij);
-        Pi = (-alpha * 0.5 * (L.ci + qj[Q_C]) * mu + (ver < 0 ? beta * mu * mu : 0.0)) / (0.5 * (L.rhoi + rhoj));
-      }
-      PetscReal fn = 0;
-      if (aeps > 0) { /* artificial stress, f = W(r)/W(dp) */
-        const PetscReal dpij = 0.5 * (qi[lay.dp] + qj[lay.dp]);
-        fn = PetscPowReal(p.W / kernel.W(dpij, hij), an);
-      }
-      PetscReal ai[3] = {0, 0, 0};
-      for (PetscInt a = 0; a < DIM; a++) {
-        PetscReal sr = -Pi * p.r[a];
-        for (PetscInt b = 0; b < DIM; b++) sr += (qi[lay.sig + vi[a][b]] + qj[lay.sig + vi[a][b]] + (aeps > 0 ? fn * (qi[lay.art + vi[a][b]] + qj[lay.art + vi[a][b]]) : 0.0)) * p.r[b];
-        ai[a] = mj * sr * Fij;
-        L.acc[a] += ai[a];
-      }
-      if (Rw && qj[Q_KIND] == (PetscReal)SPH_BODY_WALL) AddWallReaction<DIM>(Rw + (size_t)i * 6 * nw, cref, bp[B[p.j]].wslot, qj + Q_X, qi[Q_M], ai);
+      PetscReal ai[3];
+      Momentum(p, L, ai);
+      for (PetscInt a = 0; a < DIM; a++) L.acc[a] += ai[a];
       if (xi > 0 && L.bi->kind == SPH_BODY_SOLID && qj[Q_KIND] == (PetscReal)SPH_BODY_SOLID) {
         /* hourglass stiffness: d_ij = u_ij - (H_i + H_j)/2 x_ij */
         const PetscReal *Hi = qi + lay.grad, *Hj = qj + lay.grad, *uj = qj + lay.u;
@@ -376,10 +437,25 @@ struct SolidPass {
       }
     }
   }
+  bool walls(PetscInt, Local &L) const
+  {
+    if (!react.out) return false;
+    WallReaction::Start(L.R);
+    return true;
+  }
+  void pairWall(PetscInt i, const gsph::Pair<DIM> &p, Local &L) const
+  {
+    PetscReal ai[3] = {0, 0, 0};
+    Momentum(p, L, ai);
+    react.Add<DIM>(L.R, i, bp[B[p.j]].wslot, p.rec + Q_X, L.qi[Q_M], ai);
+  }
   PetscReal finish(PetscInt i, Local &L) const
   {
     PetscReal *fi = F + (size_t)i * bs, a2 = 0;
-    if ((PHASE == SPH_RATES_ALL || PHASE == SPH_RATES_KICK) && !L.bi->fixed) a2 = StoreAcceleration<DIM>(L.acc, g, damp, L.qi + Q_V, fi + DIM);
+    if (PHASE == SPH_RATES_ALL || PHASE == SPH_RATES_KICK) {
+      if (!L.bi->fixed) a2 = StoreAcceleration<DIM>(L.acc, g, damp, L.qi + Q_V, fi + DIM);
+      if (react.Wants(i)) react.Finish(L.R, i, L.qi[Q_M]);
+    }
     if (PHASE == SPH_RATES_KICK) return a2;
     fi[2 * DIM] = L.drho;
     if (L.bi->kind == SPH_BODY_SOLID) {
@@ -452,20 +528,20 @@ template <class Kernel, int DIM, int PHASE>
 static gsph::SweepResult RatesPhase(SPH sph, const Kernel K, PetscReal t, PetscReal *F)
 {
   const PetscReal damp = (t < sph->damping_end) ? sph->damping_coeff : 0.0;
-  PetscReal       *Rw   = NULL;
-  const PetscReal *cref = NULL;
-  const PetscInt   nw   = PHASE == SPH_RATES_DRIFT ? 0 : SPHRigidForceBegin_Private(sph, t, &Rw, &cref);
+  std::vector<SPHWallReaction_Private> *Rw   = NULL;
+  const PetscReal                      *cref = NULL;
+  if (PHASE != SPH_RATES_DRIFT) SPHRigidForceBegin_Private(sph, t, &Rw, &cref);
   if (sph->has_solid) {
     /* the drift has no momentum term: neither artificial stress nor hourglass force */
     const RecordLayout lay = MakeRecordLayout(true, PHASE != SPH_RATES_DRIFT && sph->art_eps > 0, PHASE != SPH_RATES_DRIFT && sph->hourglass > 0);
     PackNeighbourData(sph, lay);
     SolidPass<Kernel, DIM, PHASE> pass{sph->Q.data(), sph->X.data(), sph->B.data(), sph->bparams, F, sph->bs, lay, sph->av_alpha, sph->av_beta, damp, {sph->gravity[0], sph->gravity[1], sph->gravity[2]},
-                                       lay.has_art ? sph->art_eps : 0.0, sph->art_n, lay.has_grad ? sph->hourglass : 0.0, sph->gradient_correction, sph->av_expansion, K, Rw, cref, nw};
+                                       lay.has_art ? sph->art_eps : 0.0, sph->art_n, lay.has_grad ? sph->hourglass : 0.0, sph->gradient_correction, sph->av_expansion, K, {Rw, cref, sph->nbr_woff.data()}};
     return gsph::Traverse<DIM>(sph, SolidSource{sph->Q.data(), lay.stride}, K, pass);
   }
   const RecordLayout lay = MakeRecordLayout(false, false, false);
   PackNeighbourData(sph, lay);
-  FluidPass<DIM, PHASE> pass{sph->Q.data(), sph->B.data(), sph->bparams, F, sph->bs, sph->av_alpha, sph->av_beta, damp, sph->delta, {sph->gravity[0], sph->gravity[1], sph->gravity[2]}, Rw, cref, nw};
+  FluidPass<DIM, PHASE> pass{sph->Q.data(), sph->B.data(), sph->bparams, F, sph->bs, sph->av_alpha, sph->av_beta, damp, sph->delta, {sph->gravity[0], sph->gravity[1], sph->gravity[2]}, {Rw, cref, sph->nbr_woff.data()}};
   return gsph::Traverse<DIM>(sph, FluidSource{sph->Q.data(), Q_BASE}, K, pass);
 }
 

@@ -221,6 +221,7 @@ struct _p_SPH {
   std::vector<PetscReal> M, H;/* mass, h, owned + ghost */
   std::vector<PetscInt>  B;   /* body, owned + ghost */
   std::vector<PetscInt>  nbr_off, nbr_idx; /* CSR neighbour lists of owned particles (indices into X) */
+  std::vector<PetscInt>  nbr_woff, nbr_widx; /* CSR: the wall particles of each owned particle's list (empty: no wall body) */
   std::vector<uint64_t>  keys; /* Morton keys of owned particles */
   std::vector<PetscInt>  cell_off, cell_idx, tmpi; /* cell list scratch */
   PetscBool  nbr_classes;     /* -sph_neighbour_classes: one cell grid per class of h (partition/neighbours.cpp) */
@@ -285,7 +286,14 @@ PETSC_INTERN PetscErrorCode SPHRigidSetFromOptions_Private(SPH, PetscOptionItems
 PETSC_INTERN PetscErrorCode SPHRigidSetUp_Private(SPH);
 PETSC_INTERN PetscBool      SPHRigidAny_Private(SPH);
 PETSC_INTERN PetscErrorCode SPHRigidPlace_Private(SPH, PetscReal *, PetscReal, PetscReal);
-PETSC_INTERN PetscInt       SPHRigidForceBegin_Private(SPH, PetscReal, PetscReal **, const PetscReal **);
+/* One owned particle's reaction on one wall body (a run of its wall pairs with that body): the force
+   F(3) and the moment M(3) about the body's reference point; appended by the kick's pass, one list
+   per thread, summed in particle order (src/boundary/rigid.cpp). */
+struct SPHWallReaction_Private {
+  PetscInt  i, slot;
+  PetscReal f[6];
+};
+PETSC_INTERN PetscInt       SPHRigidForceBegin_Private(SPH, PetscReal, std::vector<SPHWallReaction_Private> **, const PetscReal **);
 PETSC_INTERN PetscErrorCode SPHRigidForceEnd_Private(SPH, PetscReal);
 PETSC_INTERN PetscErrorCode SPHRigidRecord_Private(SPH);
 PETSC_INTERN PetscErrorCode SPHRigidKick_Private(SPH, PetscReal);

@@ -74,16 +74,58 @@ struct SweepResult {
   PetscInt64 pairs; /* accepted pairs inside the support */
 };
 
+/* A pass may ask for a walk of a particle's wall neighbours apart (Pass::kWalls, optional): after
+   the main walk, if walls(i, L), the wall particles of i's list (sph->nbr_woff/nbr_widx, in the
+   list's order) inside the support go to pairWall(), then finish() runs. The kick uses it for the
+   reaction on the walls: a wall branch in the main loop, even never taken, cost 6% of the 3D soil
+   kick (register pressure), and a second scan of the whole list as much again. */
+template <class Pass, class = void>
+struct HasWalls : std::false_type {};
+template <class Pass>
+struct HasWalls<Pass, std::void_t<decltype(Pass::kWalls)>> : std::integral_constant<bool, Pass::kWalls> {};
+
+/* The pair (i, j) with j = p.j formed if j is inside the support; false: outside. */
+template <int DIM, class Source, class Kernel, class Pass>
+static inline bool FormPair(const Source &src, const Kernel &K, PetscReal kappa2, bool wantW, const PetscReal *xi, PetscReal hi, Pair<DIM> &p)
+{
+  p.rec = src.rec(p.j);
+  p.r2  = 0;
+  for (PetscInt d = 0; d < DIM; d++) {
+    p.r[d] = xi[d] - p.rec[d];
+    p.r2 += p.r[d] * p.r[d];
+  }
+  p.hij = 0.5 * (hi + src.h(p.j, p.rec));
+  if (p.r2 >= kappa2 * p.hij * p.hij) return false;
+  p.rij = PetscSqrtReal(p.r2);
+  p.F   = Pass::kF ? K.F(p.rij, p.hij) : 0.0;
+  p.W   = wantW ? K.W(p.rij, p.hij) : 0.0;
+  return true;
+}
+
+/* The walk of the wall neighbours, out of line: its registers stay out of the main loop's. */
+template <int DIM, class Source, class Kernel, class Pass>
+__attribute__((noinline)) static void WalkWalls(const Source &src, const Kernel &K, PetscReal kappa2, bool wantW, const PetscInt *wb, PetscInt k0, PetscInt k1, PetscInt i, const Pass &P, typename Pass::Local &L)
+{
+  const PetscReal *xi = src.rec(i), hi = src.h(i, xi);
+  for (PetscInt k = k0; k < k1; k++) {
+    Pair<DIM> p;
+    p.j = wb[k];
+    if (FormPair<DIM, Source, Kernel, Pass>(src, K, kappa2, wantW, xi, hi, p)) P.pairWall(i, p, L);
+  }
+}
+
 template <int DIM, class Source, class Kernel, class Pass>
 static inline SweepResult Traverse(SPH sph, const Source src, const Kernel K, const Pass &pass)
 {
   const PetscInt   n = sph->nown;
   const PetscInt  *off = sph->nbr_off.data(), *nb = sph->nbr_idx.data();
+  const PetscInt  *woff = sph->nbr_woff.data(), *wb = sph->nbr_widx.data();
   const PetscReal  kappa2 = sph->kernel.kappa * sph->kernel.kappa;
   const bool       wantW  = pass.wantsW();
   PetscReal        vmax   = Pass::kMax0;
   PetscInt64       pairs  = 0;
 
+  if (HasWalls<Pass>::value && sph->nbr_woff.empty()) woff = NULL; /* no wall body */
 #pragma omp parallel reduction(max : vmax) reduction(+ : pairs)
   {
     /* each thread its own copy of the pass: its parameters are then locals of the loop, which the
@@ -98,22 +140,15 @@ static inline SweepResult Traverse(SPH sph, const Source src, const Kernel K, co
         Pair<DIM> p;
         p.j = nb[k];
         if (!P.accept(i, p.j)) continue;
-        p.rec = src.rec(p.j);
-        p.r2  = 0;
-        for (PetscInt d = 0; d < DIM; d++) {
-          p.r[d] = xi[d] - p.rec[d];
-          p.r2 += p.r[d] * p.r[d];
-        }
-        p.hij = 0.5 * (hi + src.h(p.j, p.rec));
-        if (p.r2 >= kappa2 * p.hij * p.hij) continue;
+        if (!FormPair<DIM, Source, Kernel, Pass>(src, K, kappa2, wantW, xi, hi, p)) continue;
         pairs++;
-        p.rij = PetscSqrtReal(p.r2);
-        p.F   = Pass::kF ? K.F(p.rij, p.hij) : 0.0;
-        p.W   = wantW ? K.W(p.rij, p.hij) : 0.0;
         P.pair(i, p, L);
         if constexpr (Pass::kStop) {
           if (P.done(L)) break;
         }
+      }
+      if constexpr (HasWalls<Pass>::value) {
+        if (woff && woff[i + 1] > woff[i] && P.walls(i, L)) WalkWalls<DIM, Source, Kernel, Pass>(src, K, kappa2, wantW, wb, woff[i], woff[i + 1], i, P, L);
       }
       const PetscReal v = P.finish(i, L); /* once: PetscMax is a macro that evaluates its arguments twice */
       vmax              = PetscMax(vmax, v);
