@@ -64,7 +64,9 @@ static void PackNeighbourData(SPH sph, const RecordLayout &lay)
   const PetscReal *X = sph->X.data(), *D = sph->D.data(), *M = sph->M.data(), *H = sph->H.data(), *Ug = sph->Ug.data();
   const PetscInt  *B = sph->B.data();
   const size_t     stride = lay.stride;
-  sph->Q.resize((size_t)nt * stride);
+  /* grown only: the kick's record is longer than the drift's where artificial stress or hourglass
+     control is on, and a resize back up would zero the tail, serially, at every phase */
+  if (sph->Q.size() < (size_t)nt * stride) sph->Q.resize((size_t)nt * stride);
   PetscReal *Q = sph->Q.data();
 
 #pragma omp parallel for schedule(static)

@@ -16,6 +16,46 @@
 #include <petscdmswarm.h>
 #include <cmath>
 
+/* The zero-copy Vec of the swarm's state field for a step: one Vec without an array of its own,
+   kept while the local sizes stay, the field placed in it. PETSc 3.18's
+   DMSwarmCreateGlobalVectorFromField creates a standard Vec, which allocates and zeroes an array of
+   the state's size, then places the field in it: on the 3D soil case (194k particles) 9% of a step
+   went to that memset and its page faults. */
+static PetscErrorCode SPHStateVecGet(SPH sph, Vec *U)
+{
+  PetscInt     n;
+  PetscReal   *a;
+  PetscMPIInt  size;
+  const MPI_Comm comm = PetscObjectComm((PetscObject)sph->sw);
+
+  PetscFunctionBegin;
+  PetscCall(DMSwarmGetLocalSize(sph->sw, &n));
+  if (!sph->Ustate) { /* collective: every rank gets here together (after set-up or a reset of the sizes) */
+    PetscCallMPI(MPI_Comm_size(comm, &size));
+    if (size == 1) PetscCall(VecCreateSeqWithArray(comm, sph->bs, n * sph->bs, NULL, &sph->Ustate));
+    else PetscCall(VecCreateMPIWithArray(comm, sph->bs, n * sph->bs, PETSC_DETERMINE, NULL, &sph->Ustate));
+  } else {
+    PetscInt nl;
+    PetscCall(VecGetLocalSize(sph->Ustate, &nl));
+    PetscCheck(nl == n * sph->bs, PETSC_COMM_SELF, PETSC_ERR_PLIB, "state Vec of %" PetscInt_FMT " entries for %" PetscInt_FMT " particles: the sizes changed without a rebuild", nl, n);
+  }
+  PetscCall(DMSwarmGetField(sph->sw, SPH_FIELD_STATE, NULL, NULL, (void **)&a));
+  PetscCall(VecPlaceArray(sph->Ustate, a));
+  *U = sph->Ustate;
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode SPHStateVecRestore(SPH sph, Vec *U)
+{
+  PetscReal *a = NULL;
+
+  PetscFunctionBegin;
+  PetscCall(VecResetArray(*U));
+  PetscCall(DMSwarmRestoreField(sph->sw, SPH_FIELD_STATE, NULL, NULL, (void **)&a));
+  *U = NULL;
+  PetscFunctionReturn(0);
+}
+
 /* Between steps, when the topology may change: particles out of the domain removed, the partition
    rebalanced, migration, the Morton re-sort every -sph_sort_interval steps, the TS work vectors
    reset where the local sizes changed, halo and Verlet lists rebuilt. */
@@ -41,6 +81,7 @@ static PetscErrorCode SPHRebuild(SPH sph)
   if (anychanged) {
     DM tdm;
     PetscCall(TSReset(sph->ts));
+    PetscCall(VecDestroy(&sph->Ustate));
     PetscCall(TSGetDM(sph->ts, &tdm));
     PetscCall(DMClearGlobalVectors(tdm));
     sph->nlocal_ts = n;
@@ -95,11 +136,11 @@ PetscErrorCode SPHPrepareStep_Private(SPH sph)
   sph->prepared = PETSC_TRUE;
   if (sph->amax < 0) { /* first step of a fresh run: the force condition needs the initial accelerations */
     Vec U, F;
-    PetscCall(DMSwarmCreateGlobalVectorFromField(sph->sw, SPH_FIELD_STATE, &U));
+    PetscCall(SPHStateVecGet(sph, &U));
     PetscCall(VecDuplicate(U, &F));
     PetscCall(SPHRHSFunction_Private(sph->ts, sph->time, U, F, sph));
     PetscCall(VecDestroy(&F));
-    PetscCall(DMSwarmDestroyGlobalVectorFromField(sph->sw, SPH_FIELD_STATE, &U));
+    PetscCall(SPHStateVecRestore(sph, &U));
     PetscReal a = sph->amax;
     PetscCall(MPIU_Allreduce(&a, &sph->amax, 1, MPIU_REAL, MPIU_MAX, PetscObjectComm((PetscObject)sph)));
   } else PetscCall(SPHComputeDerived_Private(sph)); /* wall pressure etc. of the current state, for monitors and output */
@@ -308,14 +349,14 @@ PetscErrorCode SPHStep(SPH sph)
   PetscCall(SPHPrepareStep_Private(sph));
   PetscCall(SPHComputeTimeStep(sph, &sph->dt));
   if (sph->time + sph->dt > sph->end_time) sph->dt = PetscMax(sph->end_time - sph->time, PETSC_SMALL * sph->dt);
-  PetscCall(DMSwarmCreateGlobalVectorFromField(sph->sw, SPH_FIELD_STATE, &U));
+  PetscCall(SPHStateVecGet(sph, &U));
   PetscCall(TSGetStepNumber(sph->ts, &k));
   PetscCall(TSSetTime(sph->ts, sph->time));
   PetscCall(TSSetTimeStep(sph->ts, sph->dt));
   PetscCall(TSSetMaxSteps(sph->ts, k + 1));
   PetscCall(TSSolve(sph->ts, U));
   PetscCall(TSGetTime(sph->ts, &sph->time));
-  PetscCall(DMSwarmDestroyGlobalVectorFromField(sph->sw, SPH_FIELD_STATE, &U));
+  PetscCall(SPHStateVecRestore(sph, &U));
   if (sph->has_solid) { /* the Verlet step returns after each of its stress updates itself */
     PetscBool verlet;
     PetscCall(PetscObjectTypeCompare((PetscObject)sph->ts, TSSPHVERLET, &verlet));

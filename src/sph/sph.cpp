@@ -60,6 +60,8 @@ PetscErrorCode SPHCreate(MPI_Comm comm, SPH *out)
   new (&sph->B) std::vector<PetscInt>();
   new (&sph->nbr_off) std::vector<PetscInt>();
   new (&sph->nbr_idx) std::vector<PetscInt>();
+  new (&sph->nbr_woff) std::vector<PetscInt>();
+  new (&sph->nbr_widx) std::vector<PetscInt>();
   new (&sph->keys) std::vector<uint64_t>();
   new (&sph->cell_off) std::vector<PetscInt>();
   new (&sph->cell_idx) std::vector<PetscInt>();
@@ -618,6 +620,7 @@ PetscErrorCode SPHDestroy(SPH *sph)
     SPHBodyDestroyGeometry_Private(&(*sph)->shapes[b]);
   }
   SPHRigidDestroy_Private(*sph);
+  PetscCall(VecDestroy(&(*sph)->Ustate));
   PetscCall(PetscSFDestroy(&(*sph)->halo));
   PetscCall(TSDestroy(&(*sph)->ts));
   PetscCall(DMDestroy(&(*sph)->sw));
@@ -641,6 +644,8 @@ PetscErrorCode SPHDestroy(SPH *sph)
     (*sph)->B.~vector<PetscInt>();
     (*sph)->nbr_off.~vector<PetscInt>();
     (*sph)->nbr_idx.~vector<PetscInt>();
+    (*sph)->nbr_woff.~vector<PetscInt>();
+    (*sph)->nbr_widx.~vector<PetscInt>();
     (*sph)->keys.~vector<uint64_t>();
     (*sph)->cell_off.~vector<PetscInt>();
     (*sph)->cell_idx.~vector<PetscInt>();

@@ -205,6 +205,7 @@ struct _p_SPH {
   PetscReal time, dt, amax;
   PetscInt  step;
   PetscInt  nlocal_ts;        /* local size the TS work vectors were made for (-1 none) */
+  Vec       Ustate;           /* the Vec the state field is placed in for a step (src/sph/solve.cpp); NULL: none yet */
   PetscReal mass0;            /* initial total mass of moving particles */
   PetscInt64 next_id;         /* next global id for added particles */
 
