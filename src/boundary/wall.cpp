@@ -123,7 +123,7 @@ PetscErrorCode SPHComputeDerived_Private(SPH sph)
   PetscReal       *D   = sph->D.data();
 
   PetscFunctionBegin;
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static, 256) /* chunks: walls are skipped, and Morton order groups them */
   for (PetscInt p = 0; p < nt; p++) {
     const SPHBodyParams *b  = &sph->bparams[B[p]];
     const PetscReal     *xp = X + (size_t)p * bs;

@@ -69,7 +69,7 @@ static void PackNeighbourData(SPH sph, const RecordLayout &lay)
   if (sph->Q.size() < (size_t)nt * stride) sph->Q.resize((size_t)nt * stride);
   PetscReal *Q = sph->Q.data();
 
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static, 256) /* chunks: solids (artificial stress) and walls cost differently, and Morton order groups them */
   for (PetscInt p = 0; p < nt; p++) {
     const PetscReal *x = X + (size_t)p * bs, *Dp = D + (size_t)p * SPH_DERIVED;
     PetscReal       *q = Q + (size_t)p * stride;

@@ -112,9 +112,11 @@ PetscErrorCode SPHPrepareStep_Private(SPH sph)
        while every particle has moved less than half of it (a quarter now, a quarter this step). */
     PetscReal dmax = 0, gmax;
     PetscCall(DMSwarmGetField(sph->sw, SPH_FIELD_STATE, NULL, NULL, (void **)&state));
+    const PetscReal *X0 = sph->X0.data();
+#pragma omp parallel for schedule(static) reduction(max : dmax) /* a max: the same in any order */
     for (PetscInt p = 0; p < n; p++) {
       PetscReal d2 = 0;
-      for (PetscInt d = 0; d < dim; d++) d2 += (state[p * bs + d] - sph->X0[p * dim + d]) * (state[p * bs + d] - sph->X0[p * dim + d]);
+      for (PetscInt d = 0; d < dim; d++) d2 += (state[p * bs + d] - X0[p * dim + d]) * (state[p * bs + d] - X0[p * dim + d]);
       dmax = PetscMax(dmax, d2);
     }
     PetscCall(DMSwarmRestoreField(sph->sw, SPH_FIELD_STATE, NULL, NULL, (void **)&state));
@@ -283,7 +285,7 @@ static PetscErrorCode SPHCheckState(SPH sph)
     }
     return false;
   };
-#pragma omp parallel for schedule(static) reduction(min : bad) reduction(+ : outside)
+#pragma omp parallel for schedule(static, 256) reduction(min : bad) reduction(+ : outside)
   for (PetscInt p = 0; p < n; p++) {
     const SPHBodyParams *b = &sph->bparams[body[p]];
     const PetscReal     *u = state + p * bs;

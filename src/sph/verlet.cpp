@@ -64,6 +64,26 @@ static PetscErrorCode TSSPHVerletKick(SPH sph, Vec U, PetscReal dt, Vec F)
   PetscFunctionReturn(0);
 }
 
+/* U += a F over the owned state, threaded (VecAXPY is serial BLAS: 3% of a 2D soil step on the
+   main thread while the other waited); element by element, the same arithmetic as daxpy. */
+static PetscErrorCode TSSPHVerletAXPY(SPH sph, Vec U, PetscReal a, Vec F)
+{
+  PetscScalar       *u;
+  const PetscScalar *f;
+  PetscInt           n;
+
+  PetscFunctionBegin;
+  PetscCall(VecGetLocalSize(U, &n));
+  PetscCall(VecGetArray(U, &u));
+  PetscCall(VecGetArrayRead(F, &f));
+#pragma omp parallel for schedule(static)
+  for (PetscInt k = 0; k < n; k++) u[k] += a * f[k];
+  PetscCall(VecRestoreArrayRead(F, &f));
+  PetscCall(VecRestoreArray(U, &u));
+  PetscCall(PetscLogFlops(2.0 * n));
+  PetscFunctionReturn(0);
+}
+
 /* Half a drift of the positions alone (F = NULL: dx = dt/2 v) or of the other drifted entries
    (density, solid state) with the rates F. */
 static PetscErrorCode TSSPHVerletHalfDrift(SPH sph, Vec U, PetscReal dt, Vec F)
@@ -118,7 +138,7 @@ static PetscErrorCode TSStep_SPHVerlet(TS ts)
   sph = (SPH)ctx;
   if (!vt->fsal) PetscCall(SPHComputeRatesVec_Private(sph, t, U, vt->Fd, SPH_RATES_DRIFT));
   PetscCall(TSPreStage(ts, t));
-  PetscCall(VecAXPY(U, 0.5 * dt, vt->Fd));
+  PetscCall(TSSPHVerletAXPY(sph, U, 0.5 * dt, vt->Fd));
   PetscCall(TSSPHVerletPlace(sph, U, t, t + 0.5 * dt));
   PetscCall(TSSPHVerletReturn(sph, U));
   PetscCall(SPHComputeRatesVec_Private(sph, t + 0.5 * dt, U, vt->F, SPH_RATES_KICK));
