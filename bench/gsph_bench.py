@@ -15,6 +15,7 @@ order keeps the neighbour data local). Figures per run:
                      i <- j counted once per step with the default velocity Verlet, whose kick
                      and drift loops together make one interaction; once per stage with RK)
   bytes/particle     peak resident memory (all ranks) / N
+  --memory           also the bytes per particle of each array (the summary's performance.memory)
 
 --blade: the cutting blade of examples/blade2d.yaml (dp = 6.25 mm, 400 steps) moving at 0.1 m/s and
 at rest, 1 and 2 threads and ranks, with the rebuilds of the neighbour lists per step.
@@ -67,6 +68,15 @@ def line(name, s, base=None, cores=1):
         perf["memory_per_particle_bytes"], eff))
     sys.stdout.flush()
     return perf["particle_steps_per_second"]
+
+
+def memory_table(s):
+    """Where the bytes go (the summary's performance.memory): bytes per particle of each array."""
+    mem, n = s["performance"].get("memory", {}), s["particles"]
+    print("    %-22s %9s" % ("memory, per particle", "B"))
+    for k, v in mem.items():
+        print("    %-22s %9.1f" % (k, v / n))
+    print("    %-22s %9.1f" % ("peak RSS", s["performance"]["peak_rss_bytes"] / n))
 
 
 def threads_ranks(a, work, case, cases, steps, rebuilds=False):
@@ -146,6 +156,7 @@ def main():
     ap.add_argument("--refine", action="store_true", help="also a refined case (the 2D aluminium collapse with the right half of the block split at the start) beside the uniform coarse and fine ones, 1 and 2 threads and ranks")
     ap.add_argument("--blade", action="store_true", help="also the cutting blade (examples/blade2d.yaml) moving and at rest, 1 and 2 threads and ranks")
     ap.add_argument("--fos", action="store_true", help="also time a factor of safety: the 2D ACADS slope at H/20, bisection to 1%%, 1 and 2 threads (minutes)")
+    ap.add_argument("--memory", action="store_true", help="with the standard cases: where each byte goes (the arrays, the swarm's fields, the rate Vecs, the rest of peak RSS) per particle, from the 1-rank 1-thread run")
     ap.add_argument("--neighbours", action="store_true", help="only the neighbour search: candidates per pair and build time, one h and refined blocks, 2D and 3D")
     ap.add_argument("--baseline", help="with --neighbours: another gsph binary to time the uniform 2D dam break against")
     ap.add_argument("--runs", type=int, default=3, help="with --baseline: runs of each binary")
@@ -168,6 +179,8 @@ def main():
     for name, case, args in cases:
         s1 = run(a.gsph, case, args, 1, 1, work)
         base = line("%s, 1 rank x 1 thread" % name, s1)
+        if a.memory:
+            memory_table(s1)
         pairs1[name] = s1["performance"]["pair_interactions_per_second"]
         t = 2
         while t <= a.max_threads:

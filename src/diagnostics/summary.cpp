@@ -10,8 +10,56 @@
 #include <omp.h>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <vector>
 #include <sys/resource.h>
+
+/* Where the bytes go (performance.memory): the solver's arrays by their capacity, the swarm's
+   fields by their length, the Verlet step's two rate Vecs, summed over the ranks; what peak RSS
+   holds besides (PETSc and MPI, the halo's SF buffers, the allocator, the code itself) is the
+   rest. Collective. */
+static PetscErrorCode SPHMemoryBreakdown(SPH sph, std::vector<std::pair<const char *, PetscReal>> &rows)
+{
+  PetscInt                  n;
+  std::vector<const char *> fields;
+  PetscBool                 verlet;
+  auto                      cap = [](const auto &v) { return (PetscReal)(v.capacity() * sizeof(v[0])); };
+
+  PetscFunctionBegin;
+  PetscCall(DMSwarmGetLocalSize(sph->sw, &n));
+  PetscReal sw_state = 0, sw_other = 0;
+  SPHSwarmFields_Private(sph, fields);
+  fields.push_back(DMSwarmField_rank);
+  fields.push_back(DMSwarmField_pid);
+  for (const char *f : fields) {
+    PetscInt      bs;
+    PetscDataType type;
+    size_t        sz;
+    void         *data;
+    PetscCall(DMSwarmGetField(sph->sw, f, &bs, &type, &data));
+    PetscCall(DMSwarmRestoreField(sph->sw, f, &bs, &type, &data));
+    PetscCall(PetscDataTypeGetSize(type, &sz));
+    (strcmp(f, SPH_FIELD_STATE) ? sw_other : sw_state) += (PetscReal)sz * bs * n;
+  }
+  PetscCall(PetscObjectTypeCompare((PetscObject)sph->ts, TSSPHVERLET, &verlet));
+  rows = {{"swarm_state", sw_state},
+          {"swarm_other_fields", sw_other},
+          {"stage_state_X", cap(sph->X)},
+          {"derived_D", cap(sph->D)},
+          {"pair_records_Q", cap(sph->Q)},
+          {"mass_h_body", cap(sph->M) + cap(sph->H) + cap(sph->B)},
+          {"neighbour_lists", cap(sph->nbr_off) + cap(sph->nbr_idx)},
+          {"wall_sublists", cap(sph->nbr_woff) + cap(sph->nbr_widx)},
+          {"cell_grid", cap(sph->cell_off) + cap(sph->cell_idx) + cap(sph->tmpi) + cap(sph->keys)},
+          {"skin_positions_X0", cap(sph->X0)},
+          {"solid_extras", cap(sph->Ug) + cap(sph->Gv)},
+          {"verlet_rates", verlet ? 2.0 * sizeof(PetscReal) * sph->bs * n : 0.0}};
+  std::vector<PetscReal> loc(rows.size()), glob(rows.size());
+  for (size_t k = 0; k < rows.size(); k++) loc[k] = rows[k].second;
+  PetscCall(MPIU_Allreduce(loc.data(), glob.data(), (PetscMPIInt)rows.size(), MPIU_REAL, MPIU_SUM, PetscObjectComm((PetscObject)sph)));
+  for (size_t k = 0; k < rows.size(); k++) rows[k].second = glob[k];
+  PetscFunctionReturn(0);
+}
 
 PetscErrorCode SPHWriteSummary(SPH sph, const char file[])
 {
@@ -34,6 +82,8 @@ PetscErrorCode SPHWriteSummary(SPH sph, const char file[])
   getrusage(RUSAGE_SELF, &ru);
   rss = (PetscReal)ru.ru_maxrss * 1024.0;
   PetscCall(MPIU_Allreduce(&rss, &grss, 1, MPIU_REAL, MPIU_SUM, comm));
+  std::vector<std::pair<const char *, PetscReal>> mem;
+  PetscCall(SPHMemoryBreakdown(sph, mem));
   PetscCall(PetscTime(&now));
   const PetscReal wall = (PetscReal)(now - sph->wall_start);
   SPHDeposit     dep = {0, 0, 0, 0, NULL, 0, 0, 0};
@@ -151,8 +201,14 @@ PetscErrorCode SPHWriteSummary(SPH sph, const char file[])
       fprintf(fp, "]}},\n");
     }
     PetscCall(SPHRigidWriteSummary_Private(sph, fp));
-    fprintf(fp, "  \"performance\": {\"wall_time\": %.6g, \"rhs_evaluations\": %lld, \"pair_interactions\": %lld, \"particle_steps_per_second\": %.6g, \"pair_interactions_per_second\": %.6g, \"peak_rss_bytes\": %.6g, \"memory_per_particle_bytes\": %.6g, \"rebuilds\": %d}\n}\n", (double)wall, (long long)calls,
+    fprintf(fp, "  \"performance\": {\"wall_time\": %.6g, \"rhs_evaluations\": %lld, \"pair_interactions\": %lld, \"particle_steps_per_second\": %.6g, \"pair_interactions_per_second\": %.6g, \"peak_rss_bytes\": %.6g, \"memory_per_particle_bytes\": %.6g, \"rebuilds\": %d,\n    \"memory\": {", (double)wall, (long long)calls,
             (long long)pairs, wall > 0 ? (double)dg.nglobal * (double)sph->step / (double)wall : 0.0, wall > 0 ? (double)pairs / (double)wall : 0.0, (double)grss, dg.nglobal ? (double)grss / dg.nglobal : 0.0, (int)sph->nrebuild);
+    PetscReal accounted = 0;
+    for (const auto &r : mem) {
+      fprintf(fp, "\"%s\": %.6g, ", r.first, (double)r.second);
+      accounted += r.second;
+    }
+    fprintf(fp, "\"accounted\": %.6g, \"rest_of_peak_rss\": %.6g}}\n}\n", (double)accounted, (double)(grss - accounted));
     PetscCheck(fclose(fp) == 0, PETSC_COMM_SELF, PETSC_ERR_FILE_WRITE, "-sph_summary: writing %s failed", tmp);
     PetscCheck(rename(tmp, file) == 0, PETSC_COMM_SELF, PETSC_ERR_FILE_WRITE, "-sph_summary: cannot rename %s to %s", tmp, file);
   }
