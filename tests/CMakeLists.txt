@@ -59,6 +59,12 @@ add_test(NAME tools_bishop COMMAND ${GSPH_PYTHON} ${PROJECT_SOURCE_DIR}/tests/to
          --bishop ${PROJECT_SOURCE_DIR}/tools/gsph-bishop --examples ${PROJECT_SOURCE_DIR}/examples)
 set_tests_properties(tools_bishop PROPERTIES TIMEOUT 300)
 
+# bench/partition_quality.py (Morton and RCB partitions of virtual ranks) against hand counts on a
+# cube and a slab, and bad input naming the option (tests/tools/test_partition_quality.py); numpy only.
+add_test(NAME tools_partition_quality COMMAND ${GSPH_PYTHON} ${PROJECT_SOURCE_DIR}/tests/tools/test_partition_quality.py
+         --tool ${PROJECT_SOURCE_DIR}/bench/partition_quality.py)
+set_tests_properties(tools_partition_quality PROPERTIES TIMEOUT 300)
+
 # tools/gsph-refine-maps and the executable gsph-refine-maps it runs (tests/tools/test_refine_maps.py):
 # coarse maps of both kernels (CSV shape, the stability flags against the seed's conditions, the
 # PNGs, minima.csv), a 3D map, and bad input naming the option and the value.
