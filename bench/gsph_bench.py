@@ -17,6 +17,9 @@ order keeps the neighbour data local). Figures per run:
   bytes/particle     peak resident memory (all ranks) / N
   --memory           also the bytes per particle of each array (the summary's performance.memory)
 
+--dualsphysics-case: DualSPHysics's own 2D dam break (examples/dambreak_dualsphysics2d.yaml) to 0.4 s,
+1 thread and --max-threads, wall time and ms/step against DualSPHysics 5.4's figures.
+
 --blade: the cutting blade of examples/blade2d.yaml (dp = 6.25 mm, 400 steps) moving at 0.1 m/s and
 at rest, 1 and 2 threads and ranks, with the rebuilds of the neighbour lists per step.
 
@@ -152,7 +155,8 @@ def main():
     ap.add_argument("--max-ranks", type=int, default=2)
     ap.add_argument("--max-threads", type=int, default=2)
     ap.add_argument("--sphinxsys-case", action="store_true", help="also time the bar collapse run quoted for SPHinXsys (minutes)")
-    ap.add_argument("--only", action="store_true", help="with --refine, --blade, --fos or --sphinxsys-case: only those, not the four standard cases and the size sweep")
+    ap.add_argument("--dualsphysics-case", action="store_true", help="also time DualSPHysics's own 2D dam break (examples/dambreak_dualsphysics2d.yaml, 24k particles, to 0.4 s) on 1 thread and on --max-threads, against DualSPHysics 5.4's figures on this machine kind (minutes)")
+    ap.add_argument("--only", action="store_true", help="with --refine, --blade, --fos, --sphinxsys-case or --dualsphysics-case: only those, not the four standard cases and the size sweep")
     ap.add_argument("--refine", action="store_true", help="also a refined case (the 2D aluminium collapse with the right half of the block split at the start) beside the uniform coarse and fine ones, 1 and 2 threads and ranks")
     ap.add_argument("--blade", action="store_true", help="also the cutting blade (examples/blade2d.yaml) moving and at rest, 1 and 2 threads and ranks")
     ap.add_argument("--fos", action="store_true", help="also time a factor of safety: the 2D ACADS slope at H/20, bisection to 1%%, 1 and 2 threads (minutes)")
@@ -198,6 +202,15 @@ def main():
         s = run(a.gsph, "bar_collapse_sphinxsys2d.yaml", ["-sph_end_time", "0.8"], 1, a.max_threads, work)
         line("bar collapse (E 5.84 MPa, phi 21.9), %d threads" % a.max_threads, s)
         print("  wall time %.1f s for t = 0.8 s" % s["performance"]["wall_time"])
+    if a.dualsphysics_case:
+        # DualSPHysics 5.4 CPU on this machine kind (issue 15): 119.6 s with 2 threads, 12,687 steps,
+        # 9.4 ms/step; 215.6 s on 1 thread
+        for t in sorted({1, a.max_threads}):
+            s = run(a.gsph, "dambreak_dualsphysics2d.yaml", ["-sph_output_interval", "0"], 1, t, work)
+            line("DualSPHysics dam break, %d thread%s" % (t, "s" if t > 1 else ""), s)
+            w = s["performance"]["wall_time"]
+            print("  wall time %.1f s for t = 0.4 s, %d steps, %.2f ms/step (DualSPHysics 5.4: %s)" % (w, s["steps"], 1e3 * w / max(1, s["steps"]),
+                  "119.6 s, 12,687 steps, 9.4 ms/step on 2 threads" if t > 1 else "215.6 s on 1 thread"))
     if a.refine:
         # dynamic refinement (issue 10): the bars at dp, the same with the block's right half split
         # into dp/2 daughters at the first step (-bars_refine region), and the bars at dp/2
