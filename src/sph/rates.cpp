@@ -125,9 +125,22 @@ static inline PetscReal StoreAcceleration(const PetscReal acc[], const PetscReal
 template <int DIM, int PHASE>
 static inline void ClearRates(const PetscReal *qi, const SPHBodyParams *bi, PetscInt bs, PetscReal *fi)
 {
-  for (PetscInt d = 0; d < DIM; d++) fi[d] = (PHASE == SPH_RATES_KICK || bi->rigid) ? 0.0 : qi[Q_V + d];
+  if (PHASE == SPH_RATES_KICK) { /* the kick's rates are dv/dt alone (RateLayout) */
+    for (PetscInt d = 0; d < DIM; d++) fi[d] = 0.0;
+    return;
+  }
+  for (PetscInt d = 0; d < DIM; d++) fi[d] = bi->rigid ? 0.0 : qi[Q_V + d];
   for (PetscInt d = DIM; d < bs; d++) fi[d] = 0.0;
 }
+
+/* Where a phase writes particle i's rates: the whole state's layout (stride bs, dv/dt at DIM), or
+   for the Verlet kick, which needs only the accelerations, dim values a particle (dv/dt at 0): the
+   kick's rate Vec is then dim/bs of the state (160 B a particle less in 3D soil). */
+template <int DIM, int PHASE>
+struct RateLayout {
+  static constexpr PetscInt kVel = PHASE == SPH_RATES_KICK ? 0 : DIM;
+  static PetscInt           Stride(PetscInt bs) { return PHASE == SPH_RATES_KICK ? DIM : bs; }
+};
 
 /* The reaction on the walls (src/boundary/rigid.cpp): a wall pair's contribution a_ij to dv_i/dt
    puts -m_i a_ij on the wall body of particle j, with its moment (x_j - c) x (-m_i a_ij) about the
@@ -210,7 +223,7 @@ struct FluidPass {
   {
     L.qi = Q + (size_t)i * Q_BASE;
     L.bi = &bp[B[i]];
-    ClearRates<DIM, PHASE>(L.qi, L.bi, bs, F + (size_t)i * bs);
+    ClearRates<DIM, PHASE>(L.qi, L.bi, bs, F + (size_t)i * RateLayout<DIM, PHASE>::Stride(bs));
     if (L.bi->kind != SPH_BODY_FLUID) return false;
     L.rhoi   = L.qi[Q_RHO];
     L.pri    = L.qi[Q_PR];
@@ -268,9 +281,9 @@ struct FluidPass {
   }
   PetscReal finish(PetscInt i, Local &L) const
   {
-    PetscReal *fi = F + (size_t)i * bs, a2 = 0;
+    PetscReal *fi = F + (size_t)i * RateLayout<DIM, PHASE>::Stride(bs), a2 = 0;
     if (PHASE == SPH_RATES_ALL || PHASE == SPH_RATES_KICK) {
-      a2 = StoreAcceleration<DIM>(L.acc, g, damp, L.qi + Q_V, fi + DIM);
+      a2 = StoreAcceleration<DIM>(L.acc, g, damp, L.qi + Q_V, fi + RateLayout<DIM, PHASE>::kVel);
       if (react.Wants(i)) react.Finish(L.R, i, L.qi[Q_M]);
     }
     if (PHASE != SPH_RATES_KICK) fi[2 * DIM] = L.drho;
@@ -369,7 +382,7 @@ struct SolidPass {
     L.qi = Q + (size_t)i * lay.stride;
     L.ui = X + (size_t)i * bs;
     L.bi = &bp[B[i]];
-    PetscReal *fi = F + (size_t)i * bs;
+    PetscReal *fi = F + (size_t)i * RateLayout<DIM, PHASE>::Stride(bs);
     ClearRates<DIM, PHASE>(L.qi, L.bi, bs, fi);
     if (PHASE != SPH_RATES_KICK)
       for (PetscInt d = 0; d < DIM; d++) fi[SPH_UOFF(DIM) + d] = L.qi[Q_V + d]; /* displacement */
@@ -453,9 +466,9 @@ struct SolidPass {
   }
   PetscReal finish(PetscInt i, Local &L) const
   {
-    PetscReal *fi = F + (size_t)i * bs, a2 = 0;
+    PetscReal *fi = F + (size_t)i * RateLayout<DIM, PHASE>::Stride(bs), a2 = 0;
     if (PHASE == SPH_RATES_ALL || PHASE == SPH_RATES_KICK) {
-      if (!L.bi->fixed) a2 = StoreAcceleration<DIM>(L.acc, g, damp, L.qi + Q_V, fi + DIM);
+      if (!L.bi->fixed) a2 = StoreAcceleration<DIM>(L.acc, g, damp, L.qi + Q_V, fi + RateLayout<DIM, PHASE>::kVel);
       if (react.Wants(i)) react.Finish(L.R, i, L.qi[Q_M]);
     }
     if (PHASE == SPH_RATES_KICK) return a2;
@@ -570,9 +583,9 @@ static void DisplacementGradient(SPH sph)
 
 /* The rates of one phase at the owned state u: refreshes the ghosts and the derived quantities,
    then runs the pair loop. SPH_RATES_ALL fills every rate (the right-hand side of the TS types of
-   PETSc); SPH_RATES_KICK only the accelerations and SPH_RATES_DRIFT only the rates of position,
-   density and the solid state (the two halves of TSSPHVERLET, src/sph/verlet.cpp); the other
-   entries of f are zero. */
+   PETSc) in the state's layout; SPH_RATES_DRIFT only the rates of position, density and the solid
+   state, in the same layout, the other entries zero; SPH_RATES_KICK only the accelerations, dim
+   values a particle (the two halves of TSSPHVERLET, src/sph/verlet.cpp; RateLayout). */
 PetscErrorCode SPHComputeRates_Private(SPH sph, PetscReal t, const PetscReal *u, PetscReal *f, PetscInt phase)
 {
   PetscFunctionBegin;

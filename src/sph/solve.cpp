@@ -139,8 +139,12 @@ PetscErrorCode SPHPrepareStep_Private(SPH sph)
   if (sph->amax < 0) { /* first step of a fresh run: the force condition needs the initial accelerations */
     Vec U, F;
     PetscCall(SPHStateVecGet(sph, &U));
-    PetscCall(VecDuplicate(U, &F));
-    PetscCall(SPHRHSFunction_Private(sph->ts, sph->time, U, F, sph));
+    /* the accelerations alone (the kick's rates, dim a particle): the same pair sums and max as
+       the whole right-hand side, without a state-sized temporary at the run's peak of memory */
+    PetscCall(VecCreate(PetscObjectComm((PetscObject)sph), &F));
+    PetscCall(VecSetSizes(F, sph->nown * sph->dim, PETSC_DETERMINE));
+    PetscCall(VecSetType(F, VECSTANDARD));
+    PetscCall(SPHComputeRatesVec_Private(sph, sph->time, U, F, SPH_RATES_KICK));
     PetscCall(VecDestroy(&F));
     PetscCall(SPHStateVecRestore(sph, &U));
     PetscReal a = sph->amax;

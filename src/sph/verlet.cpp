@@ -55,10 +55,10 @@ static PetscErrorCode TSSPHVerletKick(SPH sph, Vec U, PetscReal dt, Vec F)
 
   PetscFunctionBegin;
   PetscCall(VecGetArray(U, &u));
-  PetscCall(VecGetArrayRead(F, &f));
+  PetscCall(VecGetArrayRead(F, &f)); /* the kick's rates: dv/dt alone, dim a particle */
 #pragma omp parallel for schedule(static)
   for (PetscInt p = 0; p < n; p++)
-    for (PetscInt d = dim; d < 2 * dim; d++) u[(size_t)p * bs + d] += dt * f[(size_t)p * bs + d];
+    for (PetscInt d = 0; d < dim; d++) u[(size_t)p * bs + dim + d] += dt * f[(size_t)p * dim + d];
   PetscCall(VecRestoreArrayRead(F, &f));
   PetscCall(VecRestoreArray(U, &u));
   PetscFunctionReturn(0);
@@ -159,8 +159,19 @@ static PetscErrorCode TSSetUp_SPHVerlet(TS ts)
 {
   TS_SPHVerlet *vt = (TS_SPHVerlet *)ts->data;
 
+  TSRHSFunction fn;
+  void         *ctx;
+  PetscInt      nloc;
+
   PetscFunctionBegin;
-  PetscCall(VecDuplicate(ts->vec_sol, &vt->F));
+  PetscCall(TSGetRHSFunction(ts, NULL, &fn, &ctx));
+  PetscCheck(fn == SPHRHSFunction_Private && ctx, PetscObjectComm((PetscObject)ts), PETSC_ERR_ARG_WRONGSTATE, "-ts_type %s is GSPH's own integrator: it runs only inside an SPH solver", TSSPHVERLET);
+  const SPH sph = (SPH)ctx;
+  /* the kick's rates are the accelerations alone: dim values a particle, not the state's bs */
+  PetscCall(VecGetLocalSize(ts->vec_sol, &nloc));
+  PetscCall(VecCreate(PetscObjectComm((PetscObject)ts), &vt->F));
+  PetscCall(VecSetSizes(vt->F, nloc / sph->bs * sph->dim, PETSC_DETERMINE));
+  PetscCall(VecSetType(vt->F, VECSTANDARD));
   PetscCall(VecDuplicate(ts->vec_sol, &vt->Fd));
   vt->fsal = PETSC_FALSE;
   PetscFunctionReturn(0);
