@@ -206,7 +206,7 @@ def main():
         # DualSPHysics 5.4 CPU on this machine kind (issue 15): 119.6 s with 2 threads, 12,687 steps,
         # 9.4 ms/step; 215.6 s on 1 thread
         for t in sorted({1, a.max_threads}):
-            s = run(a.gsph, "dambreak_dualsphysics2d.yaml", ["-sph_output_interval", "0"], 1, t, work)
+            s = run(a.gsph, "dambreak_dualsphysics2d.yaml", ["-sph_end_time", "0.4"], 1, t, work)
             line("DualSPHysics dam break, %d thread%s" % (t, "s" if t > 1 else ""), s)
             w = s["performance"]["wall_time"]
             print("  wall time %.1f s for t = 0.4 s, %d steps, %.2f ms/step (DualSPHysics 5.4: %s)" % (w, s["steps"], 1e3 * w / max(1, s["steps"]),
