@@ -28,9 +28,7 @@ static PetscErrorCode SPHMemoryBreakdown(SPH sph, std::vector<std::pair<const ch
   PetscFunctionBegin;
   PetscCall(DMSwarmGetLocalSize(sph->sw, &n));
   PetscReal sw_state = 0, sw_other = 0;
-  SPHSwarmFields_Private(sph, fields);
-  fields.push_back(DMSwarmField_rank);
-  fields.push_back(DMSwarmField_pid);
+  SPHSwarmFields_Private(sph, fields, PETSC_TRUE);
   for (const char *f : fields) {
     PetscInt      bs;
     PetscDataType type;

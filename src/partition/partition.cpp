@@ -150,14 +150,18 @@ PetscErrorCode SPHPartitionRebalance_Private(SPH sph, PetscBool force)
   PetscFunctionReturn(0);
 }
 
-/* GSPH's fields of the swarm (DMSwarm's own rank and pid not included): the five of every case,
-   and the refinement level and mother of a refined case. */
-void SPHSwarmFields_Private(SPH sph, std::vector<const char *> &fields)
+/* GSPH's fields of the swarm: the five of every case, and the refinement level and mother of a
+   refined case; with dmswarm also DMSwarm's own rank and pid. */
+void SPHSwarmFields_Private(SPH sph, std::vector<const char *> &fields, PetscBool dmswarm)
 {
   fields = {SPH_FIELD_STATE, SPH_FIELD_MASS, SPH_FIELD_H, SPH_FIELD_ID, SPH_FIELD_BODY};
   if (sph->refine) {
     fields.push_back(SPH_FIELD_LEVEL);
     fields.push_back(SPH_FIELD_MOTHER);
+  }
+  if (dmswarm) {
+    fields.push_back(DMSwarmField_rank);
+    fields.push_back(DMSwarmField_pid);
   }
 }
 
@@ -169,9 +173,7 @@ static PetscErrorCode SPHPermuteFields(SPH sph, const std::vector<PetscInt> &per
   std::vector<char> tmp;
 
   PetscFunctionBegin;
-  SPHSwarmFields_Private(sph, fields);
-  fields.push_back(DMSwarmField_rank);
-  fields.push_back(DMSwarmField_pid);
+  SPHSwarmFields_Private(sph, fields, PETSC_TRUE);
   for (const char *f : fields) {
     PetscInt      bs;
     PetscDataType type;
@@ -264,7 +266,7 @@ PetscErrorCode SPHAddParticleCopies(SPH sph, PetscInt nadd, const PetscInt src[]
   std::vector<const char *> fields;
 
   PetscFunctionBegin;
-  SPHSwarmFields_Private(sph, fields);
+  SPHSwarmFields_Private(sph, fields, PETSC_FALSE);
   for (auto it = fields.begin(); it != fields.end(); ++it)
     if (!strcmp(*it, SPH_FIELD_ID)) { /* the copies get new ids */
       fields.erase(it);

@@ -141,9 +141,7 @@ PetscErrorCode SPHPrepareStep_Private(SPH sph)
     PetscCall(SPHStateVecGet(sph, &U));
     /* the accelerations alone (the kick's rates, dim a particle): the same pair sums and max as
        the whole right-hand side, without a state-sized temporary at the run's peak of memory */
-    PetscCall(VecCreate(PetscObjectComm((PetscObject)sph), &F));
-    PetscCall(VecSetSizes(F, sph->nown * sph->dim, PETSC_DETERMINE));
-    PetscCall(VecSetType(F, VECSTANDARD));
+    PetscCall(SPHCreateKickRates_Private(sph, &F));
     PetscCall(SPHComputeRatesVec_Private(sph, sph->time, U, F, SPH_RATES_KICK));
     PetscCall(VecDestroy(&F));
     PetscCall(SPHStateVecRestore(sph, &U));

@@ -319,10 +319,11 @@ PETSC_INTERN PetscErrorCode SPHRefineInitFields_Private(SPH, PetscInt);
 PETSC_INTERN PetscErrorCode SPHRefineApply_Private(SPH, PetscInt64 *);
 PETSC_INTERN PetscReal      SPHRefineLevelH_Private(SPH, const SPHBody *, PetscInt);
 PETSC_INTERN PetscReal      SPHRefineParticleSpacing_Private(SPH, const SPHBody *, PetscReal);
-PETSC_INTERN void           SPHSwarmFields_Private(SPH, std::vector<const char *> &); /* partition/partition.cpp: the swarm's own fields */
+PETSC_INTERN void           SPHSwarmFields_Private(SPH, std::vector<const char *> &, PetscBool); /* partition/partition.cpp: the swarm's fields (PETSC_TRUE: with DMSwarm's rank and pid) */
 #define TSSPHVERLET "sphverlet"
 PETSC_INTERN PetscErrorCode TSCreate_SPHVerlet(TS);                  /* sph/verlet.cpp */
 PETSC_INTERN PetscErrorCode TSSPHVerletInvalidate_Private(TS);
+PETSC_INTERN PetscErrorCode SPHCreateKickRates_Private(SPH, Vec *); /* sph/verlet.cpp: a Vec for the kick's rates (dv/dt alone) */
 PETSC_INTERN PetscErrorCode SPHPrepareStep_Private(SPH);             /* sph/solve.cpp */
 PETSC_INTERN PetscErrorCode SPHOptionsSetFromOptions_Private(SPH);   /* sph/options.cpp */
 PETSC_INTERN PetscErrorCode SPHOptionsKeepError_Private(MPI_Comm, int, const char *, const char *, PetscErrorCode, PetscErrorType, const char *, void *);

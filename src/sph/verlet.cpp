@@ -66,7 +66,7 @@ static PetscErrorCode TSSPHVerletKick(SPH sph, Vec U, PetscReal dt, Vec F)
 
 /* U += a F over the owned state, threaded (VecAXPY is serial BLAS: 3% of a 2D soil step on the
    main thread while the other waited); element by element, the same arithmetic as daxpy. */
-static PetscErrorCode TSSPHVerletAXPY(SPH sph, Vec U, PetscReal a, Vec F)
+static PetscErrorCode TSSPHVerletAXPY(Vec U, PetscReal a, Vec F)
 {
   PetscScalar       *u;
   const PetscScalar *f;
@@ -138,7 +138,7 @@ static PetscErrorCode TSStep_SPHVerlet(TS ts)
   sph = (SPH)ctx;
   if (!vt->fsal) PetscCall(SPHComputeRatesVec_Private(sph, t, U, vt->Fd, SPH_RATES_DRIFT));
   PetscCall(TSPreStage(ts, t));
-  PetscCall(TSSPHVerletAXPY(sph, U, 0.5 * dt, vt->Fd));
+  PetscCall(TSSPHVerletAXPY(U, 0.5 * dt, vt->Fd));
   PetscCall(TSSPHVerletPlace(sph, U, t, t + 0.5 * dt));
   PetscCall(TSSPHVerletReturn(sph, U));
   PetscCall(SPHComputeRatesVec_Private(sph, t + 0.5 * dt, U, vt->F, SPH_RATES_KICK));
@@ -155,23 +155,28 @@ static PetscErrorCode TSStep_SPHVerlet(TS ts)
   PetscFunctionReturn(0);
 }
 
+/* A Vec for the kick's rates of the owned particles: the accelerations alone, dim values a
+   particle, not the state's bs (src/sph/rates.cpp, RateLayout). Collective. */
+PetscErrorCode SPHCreateKickRates_Private(SPH sph, Vec *F)
+{
+  PetscFunctionBegin;
+  PetscCall(VecCreate(PetscObjectComm((PetscObject)sph), F));
+  PetscCall(VecSetSizes(*F, sph->nown * sph->dim, PETSC_DETERMINE));
+  PetscCall(VecSetType(*F, VECSTANDARD));
+  PetscFunctionReturn(0);
+}
+
 static PetscErrorCode TSSetUp_SPHVerlet(TS ts)
 {
   TS_SPHVerlet *vt = (TS_SPHVerlet *)ts->data;
 
   TSRHSFunction fn;
   void         *ctx;
-  PetscInt      nloc;
 
   PetscFunctionBegin;
   PetscCall(TSGetRHSFunction(ts, NULL, &fn, &ctx));
   PetscCheck(fn == SPHRHSFunction_Private && ctx, PetscObjectComm((PetscObject)ts), PETSC_ERR_ARG_WRONGSTATE, "-ts_type %s is GSPH's own integrator: it runs only inside an SPH solver", TSSPHVERLET);
-  const SPH sph = (SPH)ctx;
-  /* the kick's rates are the accelerations alone: dim values a particle, not the state's bs */
-  PetscCall(VecGetLocalSize(ts->vec_sol, &nloc));
-  PetscCall(VecCreate(PetscObjectComm((PetscObject)ts), &vt->F));
-  PetscCall(VecSetSizes(vt->F, nloc / sph->bs * sph->dim, PETSC_DETERMINE));
-  PetscCall(VecSetType(vt->F, VECSTANDARD));
+  PetscCall(SPHCreateKickRates_Private((SPH)ctx, &vt->F));
   PetscCall(VecDuplicate(ts->vec_sol, &vt->Fd));
   vt->fsal = PETSC_FALSE;
   PetscFunctionReturn(0);
