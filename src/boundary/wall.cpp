@@ -28,6 +28,13 @@
      v_eff = v~ - 2 ((v~ - v_w) . n) n     (free-slip: tangential copied, normal mirrored).
    Next to fluids only the free-slip wall keeps v_eff = v~ (Adami et al.'s condition: the pressure
    keeps the fluid out).
+
+   A wall with interface friction (-<wall>_friction_angle) next to solids takes the free-slip v_eff,
+   which only the artificial viscosity reads: the soil's velocity gradient mirrors each soil
+   particle's own velocity about its own normal, and the tangential traction is Coulomb's law
+   (src/sph/rates.cpp). With the wall's own velocity instead, the viscosity of a block sliding
+   over the wall's lattice rose and fell with the lattice's phase under each particle, and pumped a
+   zig-zag of the bottom layer.
 */
 #include "../sph/sphimpl.h"
 #include "../sph/traverse.h"
@@ -91,11 +98,13 @@ struct WallPass {
         for (PetscInt c = 0; c < 3; c++) Di[6 + c] -= mean;
       Di[0] = p;
       Di[1] = SPHTaitDensity(bi, p);
+      /* interface friction: free-slip, seen by the artificial viscosity only (src/sph/rates.cpp) */
+      const PetscInt slip = bi->tan_delta >= 0 && L.solid ? (PetscInt)SPH_WALL_FREESLIP : bi->slip;
       for (PetscInt d = 0; d < DIM; d++) {
         const PetscReal vt = L.sv[d] / L.sw;
-        Di[3 + d]          = bi->slip == SPH_WALL_NOSLIP ? 2.0 * vw[d] - vt : vt;
+        Di[3 + d]          = slip == SPH_WALL_NOSLIP ? 2.0 * vw[d] - vt : vt;
       }
-      if (bi->slip == SPH_WALL_FREESLIP && L.solid) { /* mirror the normal part (see above) */
+      if (slip == SPH_WALL_FREESLIP && L.solid) { /* mirror the normal part (see above) */
         PetscReal nn = 0, vn = 0;
         for (PetscInt d = 0; d < DIM; d++) nn += L.sn[d] * L.sn[d];
         if (nn > 0) {

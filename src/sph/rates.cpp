@@ -21,13 +21,14 @@
 #include "traverse.h"
 #include "../material/models.h"
 #include <omp.h>
+#include <type_traits>
 
 /* What a particle's neighbours read of it, packed in one record so the pair loop streams one
-   array: x(3) v(3) rho p/rho^2 c h m v_eff(3) kind pad (128 bytes); solid cases add the stress over
+   array: x(3) v(3) rho p/rho^2 c h m v_eff(3) kind, friction flag (128 bytes); solid cases add the stress over
    rho^2 (6) and the shear modulus (192 bytes), then, where the phase needs them (the
    accelerations), the artificial-stress tensor R (6) with the particle spacing, and the
    displacement gradient (9) with the displacement (3) of the hourglass stiffness. */
-enum { Q_X = 0, Q_V = 3, Q_RHO = 6, Q_PR = 7, Q_C = 8, Q_H = 9, Q_M = 10, Q_VE = 11, Q_KIND = 14, Q_BASE = 16 };
+enum { Q_X = 0, Q_V = 3, Q_RHO = 6, Q_PR = 7, Q_C = 8, Q_H = 9, Q_M = 10, Q_VE = 11, Q_KIND = 14, Q_FRIC = 15, Q_BASE = 16 };
 
 /* Offsets of a sweep's record: what it carries follows from the case and the phase. */
 struct RecordLayout {
@@ -84,7 +85,7 @@ static void PackNeighbourData(SPH sph, const RecordLayout &lay)
     q[Q_H]    = H[p];
     q[Q_M]    = M[p];
     q[Q_KIND] = (PetscReal)sph->bparams[B[p]].kind;
-    q[15]     = 0.0;
+    q[Q_FRIC] = sph->bparams[B[p]].kind == SPH_BODY_WALL && sph->bparams[B[p]].tan_delta >= 0 ? 1.0 : 0.0; /* a wall with interface friction (SolidPass) */
     if (lay.solid) {
       for (PetscInt k = 0; k < 6; k++) q[lay.sig + k] = Dp[6 + k] / (Dp[1] * Dp[1]);
       q[lay.gsh]     = sph->bparams[B[p]].kind == SPH_BODY_SOLID ? sph->bparams[B[p]].G : 0.0;
@@ -193,6 +194,20 @@ struct WallReaction {
   void Finish(Acc &A, PetscInt i, PetscReal mi) const
   {
     if (A.slot >= 0) Flush(A, i, mi);
+  }
+  /* a force f on the body of slot, applied at x (interface friction: per particle, not per pair) */
+  void Push(PetscInt i, PetscInt slot, const PetscReal x[3], const PetscReal f[3]) const
+  {
+    const PetscReal        *c = cref + 3 * slot;
+    const PetscReal         a[3] = {x[0] - c[0], x[1] - c[1], x[2] - c[2]};
+    SPHWallReaction_Private e;
+    e.i    = i;
+    e.slot = slot;
+    for (PetscInt d = 0; d < 3; d++) e.f[d] = f[d];
+    e.f[3] = a[1] * f[2] - a[2] * f[1];
+    e.f[4] = a[2] * f[0] - a[0] * f[2];
+    e.f[5] = a[0] * f[1] - a[1] * f[0];
+    out[omp_get_thread_num()].push_back(e);
   }
 };
 
@@ -351,8 +366,41 @@ static inline void CorrectGradient(const PetscReal G[3][3], PetscReal L[3][3])
    Artificial stress (-sph_artificial_stress): m_j (R_i + R_j) f_ij^n grad W with f_ij = W(r)/W(dp).
    Hourglass stiffness (-sph_hourglass): the part of the pair's relative displacement that the mean
    displacement gradient does not predict, d_ij = u_ij - (H_i + H_j)/2 x_ij, resisted with
-   m_j xi (G_i + G_j)/(rho_i rho_j) F_ij d_ij. */
-template <class Kernel, int DIM, int PHASE>
+   m_j xi (G_i + G_j)/(rho_i rho_j) F_ij d_ij.
+   Interface friction (FRIC: a wall with -<wall>_friction_angle delta, -<wall>_adhesion c_a, against
+   solids): the pairs of a solid particle i with such walls are taken apart (the wall walk), with n_i
+   the unit normal out of the wall at i, n_i = -g_i/|g_i|, g_i = sum_w V_w grad_i W_iw (the gradient
+   of the wall's kernel sum at i: exact on a plane lattice, the bisector at a corner, and turning
+   with a body):
+   - kinematics: in the velocity gradient each such pair sees v_w' = v_i - ((v_i - v_w).n_i) n_i,
+     the wall's normal velocity and i's own tangential one (as continuity, which keeps v_w): the
+     wall resists the normal approach and adds no tangential shearing;
+   - tractions: of the pairs' acceleration a_w (stress, artificial viscosity) only the normal part
+     a_n = a_w.n_i is kept; the tangential one is Coulomb's law per particle, f, which sticks (stops
+     i's tangential velocity relative to the wall, v_t, and cancels the tangential part a_t of every
+     other acceleration of i) while that takes less than the interface's strength,
+       f = -(a_t + v_t/tau),  tau = h_i/c_i (a few steps: the residual slip decays smoothly),
+     and otherwise slips along the same direction (then about -v_t) with
+       |f| = (c_a + tan(delta) s_i) A_i/m_i,
+     A_i = 2 V_i |g_i| i's share of the interface's area (the sum over the particles next to a plane
+     of V_i |g_i| is half its area: 0.198 m for a 0.2 m block), and s_i the friction law's normal
+     stress: a state variable (the last history slot) that follows the interface's normal stress
+     sigma_n = max(-n_i.(sigma_i + sigma_w~)/2.n_i, 0) (the mean of i's and of its wall neighbours'
+     weighted extrapolated stress: the interface lies between them) over a slip length,
+       d s_i/dt = (|v_t|/l + c_i/N)/h_i (sigma_n - s_i)
+     (the Prakash-Clifton law, Prakash 1998, J. Tribol. 120:97; Ranjith & Rice 2001, J. Mech. Phys.
+     Solids 49:341: over a slip of l = -sph_friction_slip_length smoothing lengths, and at rest over
+     N = -sph_friction_rest_time acoustic times h/c, slow against a particle's vibration and fast
+     against a quasi-static loading); s_i = sigma_n at the start, and relaxes to 0 off the walls.
+     A friction that follows sigma_n at once makes steady sliding of an elastic body unstable at
+     the particle scale (Adams 1995, J. Appl. Mech. 62:867): measured here, the bottom layer of a
+     block sliding at delta = 10 deg zig-zagged with alternating normal forces 25 times its weight,
+     and the friction those fed stopped the block within 0.12 s (analytical: still sliding).
+   -m_i (a_n n_i + f) goes on the wall bodies, at the mean position of i's wall neighbours, shared
+   by their weights. delta = 0 without adhesion: a smooth wall. The stick is a demand, not a
+   velocity condition, so there is no stick-slip chatter from step to step; its error is the wall's
+   own acceleration (a body driven by the soil), which the v_t/tau term absorbs. */
+template <class Kernel, int DIM, int PHASE, bool FRIC>
 struct SolidPass {
   static constexpr bool      kF = true, kStop = false;
   static constexpr PetscReal kMax0 = 0;
@@ -366,14 +414,28 @@ struct SolidPass {
   PetscBool            correct, symav;
   Kernel               kernel;
   WallReaction         react; /* kick phases with wall bodies (react.out != NULL) */
+  PetscInt             fslot; /* FRIC: the state offset of the interface normal stress */
+  PetscReal            flen, frest;
+  PetscBool            finit;
 
+  /* particle i's pairs with frictional walls (FRIC) */
+  struct Fric {
+    PetscReal ws, gw[3], aw[3], vw[3]; /* sum of the weights -V_w F_iw, g_i, sum a_w, weighted wall velocity */
+    PetscReal sg[6];                   /* weighted wall stress (Voigt): the interface's normal stress */
+    PetscReal Mv[DIM][DIM];            /* sum V_w F_iw (v_i - v_w) (x) x_iw: the mirrored velocity gradient is -2 n (x) n.Mv */
+    PetscInt  ns, slot[4], body[4];    /* the wall bodies: reaction slot, body (the fourth takes any further ones) */
+    PetscReal sw[4], sx[4][3];         /* their weights and weighted positions */
+  };
+  struct NoFric {};
   struct Local {
     const PetscReal     *qi, *ui;
     const SPHBodyParams *bi;
     PetscReal            vi[DIM], rhoi, ci, acc[3], drho, L[3][3], G[3][3];
     WallReaction::Acc    R;
+    std::conditional_t<FRIC, Fric, NoFric> fr;
   };
-  static constexpr bool kWalls = PHASE != SPH_RATES_DRIFT; /* the reaction on the walls */
+  static constexpr bool kWalls = PHASE != SPH_RATES_DRIFT || FRIC; /* the reaction on the walls; the frictional walls' pairs */
+  static bool           Frictional(const PetscReal *qj, const Local &L) { return FRIC && qj[Q_FRIC] != 0 && L.bi->kind == SPH_BODY_SOLID; } /* fluids keep the wall's -wall_slip */
   bool wantsW() const { return aeps > 0; }
   bool accept(PetscInt, PetscInt) const { return true; }
   bool done(const Local &) const { return false; }
@@ -394,6 +456,7 @@ struct SolidPass {
     L.drho = 0;
     for (PetscInt a = 0; a < 3; a++)
       for (PetscInt b = 0; b < 3; b++) L.L[a][b] = L.G[a][b] = 0;
+    if constexpr (FRIC) L.fr.ws = 0;
     return true;
   }
   /* the pair's stress, artificial viscosity and artificial stress acceleration of i */
@@ -425,6 +488,7 @@ struct SolidPass {
   {
     const PetscReal *qi = L.qi, *qj = p.rec;
     const PetscReal  Fij = p.F, mj = qj[Q_M], rhoj = qj[Q_RHO], Vj = mj / rhoj;
+    if (Frictional(qj, L)) return; /* the wall walk's (FrictionPair) */
     if (PHASE != SPH_RATES_KICK) {
       PetscReal vr = 0;
       for (PetscInt a = 0; a < DIM; a++) {
@@ -454,19 +518,150 @@ struct SolidPass {
   }
   bool walls(PetscInt, Local &L) const
   {
-    if (!react.out) return false;
-    WallReaction::Start(L.R);
-    return true;
+    if constexpr (FRIC) {
+      Fric &f = L.fr;
+      f.ws = 0;
+      f.ns = 0;
+      for (PetscInt d = 0; d < 3; d++) f.gw[d] = f.aw[d] = f.vw[d] = 0;
+      for (PetscInt c = 0; c < 6; c++) f.sg[c] = 0;
+      for (PetscInt a = 0; a < DIM; a++)
+        for (PetscInt b = 0; b < DIM; b++) f.Mv[a][b] = 0;
+    }
+    if (react.out) WallReaction::Start(L.R);
+    return FRIC || react.out;
+  }
+  /* a pair with a frictional wall: sums for the normal, the mirrored velocity gradient, the contact */
+  void FrictionPair(const gsph::Pair<DIM> &p, Local &L) const
+  {
+    const PetscReal *qj = p.rec;
+    const PetscReal  VF = qj[Q_M] / qj[Q_RHO] * p.F, w = -VF;
+    Fric            &f  = L.fr;
+    PetscInt         k, slot = bp[B[p.j]].wslot;
+    for (k = 0; k < f.ns && f.slot[k] != slot; k++) {}
+    if (k == f.ns) {
+      if (f.ns < 4) {
+        f.slot[f.ns]   = slot;
+        f.body[f.ns++] = B[p.j];
+        f.sw[k]        = 0;
+        for (PetscInt d = 0; d < 3; d++) f.sx[k][d] = 0;
+      } else k = 3;
+    }
+    f.ws += w;
+    f.sw[k] += w;
+    {
+      const PetscReal r2 = qj[Q_RHO] * qj[Q_RHO] * w; /* the record holds sigma/rho^2 */
+      for (PetscInt c = 0; c < 6; c++) f.sg[c] += r2 * qj[lay.sig + c];
+    }
+    for (PetscInt d = 0; d < DIM; d++) {
+      f.gw[d] += VF * p.r[d];
+      f.vw[d] += w * qj[Q_V + d];
+      f.sx[k][d] += w * qj[Q_X + d];
+    }
+    if (PHASE != SPH_RATES_KICK) {
+      PetscReal vr = 0;
+      for (PetscInt a = 0; a < DIM; a++) {
+        vr += (L.vi[a] - qj[Q_V + a]) * p.r[a];
+        for (PetscInt b = 0; b < DIM; b++) {
+          f.Mv[a][b] += VF * (L.vi[a] - qj[Q_V + a]) * p.r[b];
+          if (correct) L.G[a][b] -= VF * p.r[a] * p.r[b];
+        }
+      }
+      L.drho += qj[Q_M] * vr * p.F;
+    }
+    if (PHASE != SPH_RATES_DRIFT) {
+      PetscReal ai[3] = {0, 0, 0};
+      Momentum(p, L, ai);
+      for (PetscInt d = 0; d < DIM; d++) f.aw[d] += ai[d];
+    }
   }
   void pairWall(PetscInt i, const gsph::Pair<DIM> &p, Local &L) const
   {
+    if constexpr (FRIC) {
+      if (Frictional(p.rec, L)) {
+        FrictionPair(p, L);
+        return;
+      }
+    }
+    if (PHASE == SPH_RATES_DRIFT || !react.out) return; /* FRIC: its drift walks the frictional walls only */
     PetscReal ai[3] = {0, 0, 0};
     Momentum(p, L, ai);
     react.Add<DIM>(L.R, i, bp[B[p.j]].wslot, p.rec + Q_X, L.qi[Q_M], ai);
   }
+  /* the frictional walls' share of i's rates (see above), before they are stored */
+  void Friction(PetscInt i, Local &L, PetscReal *fi) const
+  {
+    static const int vi[3][3] = {{0, 3, 5}, {3, 1, 4}, {5, 4, 2}};
+    const Fric      &f = L.fr;
+    PetscReal        gn = 0, n[3] = {0, 0, 0};
+    for (PetscInt d = 0; d < DIM; d++) gn += f.gw[d] * f.gw[d];
+    gn = PetscSqrtReal(gn);
+    if (gn > 0)
+      for (PetscInt d = 0; d < DIM; d++) n[d] = -f.gw[d] / gn;
+    if (PHASE != SPH_RATES_KICK) { /* L += -n (x) (n . Mv) */
+      for (PetscInt b = 0; b < DIM; b++) {
+        PetscReal t = 0;
+        for (PetscInt c = 0; c < DIM; c++) t += n[c] * f.Mv[c][b];
+        for (PetscInt a = 0; a < DIM; a++) L.L[a][b] -= n[a] * t;
+      }
+    }
+    /* the interface's normal stress at i now, the mean of i's and its wall neighbours' (the interface
+       lies between them: the wall's alone, extrapolated with the weight of the soil above it, is too
+       high by rho g_n dp/2), and i's slip velocity */
+    PetscReal sn = 0, vr[3] = {0, 0, 0}, vrn = 0, vt = 0;
+    for (PetscInt a = 0; a < DIM; a++)
+      for (PetscInt b = 0; b < DIM; b++) sn -= n[a] * (f.sg[vi[a][b]] / f.ws + L.rhoi * L.rhoi * L.qi[lay.sig + vi[a][b]]) * n[b];
+    sn = PetscMax(0.5 * sn, 0.0);
+    for (PetscInt d = 0; d < DIM; d++) {
+      vr[d] = L.vi[d] - f.vw[d] / f.ws;
+      vrn += vr[d] * n[d];
+    }
+    for (PetscInt d = 0; d < DIM; d++) vt += (vr[d] - vrn * n[d]) * (vr[d] - vrn * n[d]);
+    vt = PetscSqrtReal(vt);
+    const PetscReal st = L.ui[fslot]; /* the friction law's normal stress (state) */
+    if (PHASE != SPH_RATES_KICK) fi[fslot] = finit ? sn : (vt / flen + L.ci / frest) / L.qi[Q_H] * (sn - st);
+    if (PHASE == SPH_RATES_DRIFT) return;
+    PetscReal an = 0, ao[3] = {0, 0, 0}, aon = 0, fs[3] = {0, 0, 0}, fm = 0, tand = 0, ca = 0;
+    for (PetscInt d = 0; d < DIM; d++) an += f.aw[d] * n[d];
+    for (PetscInt d = 0; d < DIM; d++) {
+      ao[d] = L.acc[d] + an * n[d] + (g[d] - damp * L.vi[d]); /* everything but the friction */
+      aon += ao[d] * n[d];
+    }
+    const PetscReal tau = L.qi[Q_H] / L.ci;
+    for (PetscInt d = 0; d < DIM; d++) {
+      fs[d] = -((ao[d] - aon * n[d]) + (vr[d] - vrn * n[d]) / tau);
+      fm += fs[d] * fs[d];
+    }
+    fm = PetscSqrtReal(fm);
+    for (PetscInt k = 0; k < f.ns; k++) { /* the interface's strength, weighted over its bodies */
+      tand += f.sw[k] * bp[f.body[k]].tan_delta;
+      ca += f.sw[k] * bp[f.body[k]].adhesion;
+    }
+    const PetscReal lim = (tand * PetscMax(st, 0.0) + ca) * 2.0 * gn / (L.rhoi * f.ws);
+    const PetscReal s   = fm > lim ? lim / fm : 1.0; /* slips: Coulomb's limit */
+    PetscReal fw[3] = {0, 0, 0};
+    for (PetscInt d = 0; d < DIM; d++) {
+      fw[d] = an * n[d] + s * fs[d];
+      L.acc[d] += fw[d];
+    }
+    if (!react.out) return;
+    const PetscReal mi = L.qi[Q_M];
+    for (PetscInt k = 0; k < f.ns; k++) {
+      PetscReal x[3] = {0, 0, 0}, fb[3] = {0, 0, 0};
+      for (PetscInt d = 0; d < DIM; d++) {
+        x[d]  = f.sx[k][d] / f.sw[k];
+        fb[d] = -mi * fw[d] * f.sw[k] / f.ws;
+      }
+      react.Push(i, f.slot[k], x, fb);
+    }
+  }
   PetscReal finish(PetscInt i, Local &L) const
   {
     PetscReal *fi = F + (size_t)i * RateLayout<DIM, PHASE>::Stride(bs), a2 = 0;
+    if constexpr (FRIC) {
+      if (L.fr.ws > 0) Friction(i, L, fi);
+      else if (PHASE != SPH_RATES_KICK && L.bi->kind == SPH_BODY_SOLID) /* off the walls: relaxes to 0 */
+        fi[fslot] = finit ? 0.0 : -L.ci / (frest * L.qi[Q_H]) * L.ui[fslot];
+    }
     if (PHASE == SPH_RATES_ALL || PHASE == SPH_RATES_KICK) {
       if (!L.bi->fixed) a2 = StoreAcceleration<DIM>(L.acc, g, damp, L.qi + Q_V, fi + RateLayout<DIM, PHASE>::kVel);
       if (react.Wants(i)) react.Finish(L.R, i, L.qi[Q_M]);
@@ -550,9 +745,12 @@ static gsph::SweepResult RatesPhase(SPH sph, const Kernel K, PetscReal t, PetscR
     /* the drift has no momentum term: neither artificial stress nor hourglass force */
     const RecordLayout lay = MakeRecordLayout(true, PHASE != SPH_RATES_DRIFT && sph->art_eps > 0, PHASE != SPH_RATES_DRIFT && sph->hourglass > 0);
     PackNeighbourData(sph, lay);
-    SolidPass<Kernel, DIM, PHASE> pass{sph->Q.data(), sph->X.data(), sph->B.data(), sph->bparams, F, sph->bs, lay, sph->av_alpha, sph->av_beta, damp, {sph->gravity[0], sph->gravity[1], sph->gravity[2]},
-                                       lay.has_art ? sph->art_eps : 0.0, sph->art_n, lay.has_grad ? sph->hourglass : 0.0, sph->gradient_correction, sph->av_expansion, K, {Rw, cref, sph->nbr_woff.data()}};
-    return gsph::Traverse<DIM>(sph, SolidSource{sph->Q.data(), lay.stride}, K, pass);
+    auto sweep = [&](auto fric) { /* interface friction: a loop of its own, so that the cases without it keep theirs */
+      SolidPass<Kernel, DIM, PHASE, decltype(fric)::value> pass{sph->Q.data(), sph->X.data(), sph->B.data(), sph->bparams, F, sph->bs, lay, sph->av_alpha, sph->av_beta, damp, {sph->gravity[0], sph->gravity[1], sph->gravity[2]},
+                                                               lay.has_art ? sph->art_eps : 0.0, sph->art_n, lay.has_grad ? sph->hourglass : 0.0, sph->gradient_correction, sph->av_expansion, K, {Rw, cref, sph->nbr_woff.data()}, sph->friction_slot, sph->friction_length, sph->friction_rest, sph->friction_init};
+      return gsph::Traverse<DIM>(sph, SolidSource{sph->Q.data(), lay.stride}, K, pass);
+    };
+    return sph->friction ? sweep(std::true_type{}) : sweep(std::false_type{});
   }
   const RecordLayout lay = MakeRecordLayout(false, false, false);
   PackNeighbourData(sph, lay);

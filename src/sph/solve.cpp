@@ -338,6 +338,23 @@ static PetscErrorCode SPHMonitorCall(SPH sph)
 
 static PetscBool SPHEndReached(SPH sph) { return (PetscBool)(sph->time >= sph->end_time * (1 - 1e-12)); }
 
+/* The interface normal stress of the friction law at the start (src/sph/rates.cpp): the
+   interface's own, not 0, which would let a block that friction holds slide until it has relaxed. */
+static PetscErrorCode SPHFrictionInitialise(SPH sph, Vec U)
+{
+  std::vector<PetscReal> f((size_t)sph->nown * sph->bs);
+  PetscScalar           *u;
+
+  PetscFunctionBegin;
+  PetscCall(VecGetArray(U, &u));
+  sph->friction_init = PETSC_TRUE;
+  PetscCall(SPHComputeRates_Private(sph, sph->time, u, f.data(), SPH_RATES_DRIFT));
+  sph->friction_init = PETSC_FALSE;
+  for (PetscInt p = 0; p < sph->nown; p++) u[(size_t)p * sph->bs + sph->friction_slot] = f[(size_t)p * sph->bs + sph->friction_slot];
+  PetscCall(VecRestoreArray(U, &u));
+  PetscFunctionReturn(0);
+}
+
 PetscErrorCode SPHStep(SPH sph)
 {
   Vec      U;
@@ -354,6 +371,7 @@ PetscErrorCode SPHStep(SPH sph)
   PetscCall(SPHComputeTimeStep(sph, &sph->dt));
   if (sph->time + sph->dt > sph->end_time) sph->dt = PetscMax(sph->end_time - sph->time, PETSC_SMALL * sph->dt);
   PetscCall(SPHStateVecGet(sph, &U));
+  if (sph->friction && sph->step == 0 && !sph->restart_file[0]) PetscCall(SPHFrictionInitialise(sph, U));
   PetscCall(TSGetStepNumber(sph->ts, &k));
   PetscCall(TSSetTime(sph->ts, sph->time));
   PetscCall(TSSetTimeStep(sph->ts, sph->dt));

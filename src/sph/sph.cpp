@@ -119,6 +119,8 @@ PetscErrorCode SPHCreate(MPI_Comm comm, SPH *out)
   PetscCall(PetscStrcpy(sph->refine_pattern_name, "lattice"));
   PetscCall(PetscStrcpy(sph->kernel_type, "cubic"));
   PetscCall(PetscStrcpy(sph->output_dir, "output"));
+  sph->friction_length = 2.0;
+  sph->friction_rest   = 100.0;
   *out = sph;
   PetscFunctionReturn(0);
 }
@@ -137,6 +139,8 @@ static PetscErrorCode SPHBodySetFromOptions(SPH sph, SPHBody *b, PetscReal dp_de
   b->hfac     = hfac_default;
   b->layers   = -1;
   b->open_top = PETSC_TRUE;
+  b->p.tan_delta = -1.0; /* walls only: -friction_angle */
+  b->p.adhesion  = 0.0;
   PetscCall(PetscStrcpy(b->material, "fluid"));
   PetscCall(SPHBodyReadGeometry_Private(sph, b, PETSC_TRUE));
   PetscOptionsBegin(comm, b->prefix, "Body", "SPH");
@@ -200,6 +204,17 @@ static PetscErrorCode SPHBodySetFromOptions(SPH sph, SPHBody *b, PetscReal dp_de
   } else if (kind == SPH_BODY_WALL) {
     PetscReal rho = -1;
     PetscCall(PetscOptionsEList("-wall_slip", "Wall condition for the fluid: noslip or freeslip", "None", SPHWallSlips, 2, SPHWallSlips[slip], &slip, NULL));
+    {
+      PetscReal delta = -1, ca = 0;
+      PetscBool dset, cset;
+      PetscCall(PetscOptionsReal("-friction_angle", "Interface friction angle delta of the wall against solids: Coulomb's law, the wall's tangential traction at most c_a + tan(delta) sigma_n, sticking below it; 0: smooth; unset: the -wall_slip condition [deg]", "None", delta, &delta, &dset));
+      PetscCall(PetscOptionsReal("-adhesion", "Interface adhesion c_a of the wall against solids, with -friction_angle (undrained clay: c_a = c_u for a rough wall) [Pa]", "None", ca, &ca, &cset));
+      PetscCheck(!dset || (delta >= 0 && delta < 90), comm, PETSC_ERR_ARG_OUTOFRANGE, "body %s: -%sfriction_angle %g is outside [0, 90) (degrees)", b->name, b->prefix, (double)delta);
+      PetscCheck(!cset || (ca >= 0 && PetscIsNormalReal(ca + 1.0)), comm, PETSC_ERR_ARG_OUTOFRANGE, "body %s: -%sadhesion %g must be finite and >= 0 (Pa)", b->name, b->prefix, (double)ca);
+      PetscCheck(!cset || dset, comm, PETSC_ERR_ARG_WRONG, "body %s: -%sadhesion needs -%sfriction_angle (the interface's Coulomb law)", b->name, b->prefix, b->prefix);
+      b->p.tan_delta = dset ? PetscTanReal(delta * PETSC_PI / 180.0) : -1.0;
+      b->p.adhesion  = ca;
+    }
     PetscCall(PetscOptionsInt("-layers", "Number of wall particle layers of a tank, and of a wall from a shape other than block (default: enough to fill the kernel support)", "None", b->layers, &b->layers, &set));
     PetscCheck(!set || (b->layers >= 1 && b->layers <= 100), comm, PETSC_ERR_ARG_OUTOFRANGE, "body %s: -%slayers %" PetscInt_FMT " is outside [1, 100]", b->name, b->prefix, b->layers);
     PetscCall(PetscOptionsBool("-open_top", "Tank without a lid", "None", b->open_top, &b->open_top, NULL));
@@ -338,6 +353,10 @@ static PetscErrorCode SPHSetFromOptions_Read(SPH sph)
   PetscCheck(sph->art_eps >= 0 && sph->art_eps <= 1, comm, PETSC_ERR_ARG_OUTOFRANGE, "-sph_artificial_stress %g is outside [0, 1]", (double)sph->art_eps);
   PetscCall(PetscOptionsReal("-sph_artificial_stress_n", "Solids: exponent n of f = W(r)/W(dp) in the artificial stress [-]", "None", sph->art_n, &sph->art_n, NULL));
   PetscCheck(sph->art_n > 0, comm, PETSC_ERR_ARG_OUTOFRANGE, "-sph_artificial_stress_n %g must be > 0", (double)sph->art_n);
+  PetscCall(PetscOptionsReal("-sph_friction_slip_length", "Interface friction: the slip over which the friction law's normal stress follows the soil's, in smoothing lengths (the Prakash-Clifton law; its rate is (|v_t|/l + c/N)/h) [-]", "None", sph->friction_length, &sph->friction_length, NULL));
+  PetscCheck(sph->friction_length > 0 && sph->friction_length <= 1e3, comm, PETSC_ERR_ARG_OUTOFRANGE, "-sph_friction_slip_length %g is outside (0, 1000] (smoothing lengths)", (double)sph->friction_length);
+  PetscCall(PetscOptionsReal("-sph_friction_rest_time", "Interface friction: the time over which the friction law's normal stress follows the soil's without slip, in acoustic times h/c (its rate is (|v_t|/l + c/N)/h) [-]", "None", sph->friction_rest, &sph->friction_rest, NULL));
+  PetscCheck(sph->friction_rest > 0 && sph->friction_rest <= 1e6, comm, PETSC_ERR_ARG_OUTOFRANGE, "-sph_friction_rest_time %g is outside (0, 1e6] (acoustic times h/c)", (double)sph->friction_rest);
   PetscCall(PetscOptionsReal("-sph_hourglass", "Solids: hourglass stiffness xi, each solid pair resists the part of its relative displacement that the displacement gradient does not predict with xi (G_i + G_j) (0: off; elastic beams: 0.01 in plane strain, 0.005 in 3D, the values that converge in doc/validation.md section 6) [-]", "None", sph->hourglass, &sph->hourglass, NULL));
   PetscCheck(sph->hourglass >= 0 && sph->hourglass <= 10, comm, PETSC_ERR_ARG_OUTOFRANGE, "-sph_hourglass %g is outside [0, 10]", (double)sph->hourglass);
   PetscCall(PetscOptionsBool("-sph_gradient_correction", "Solids: velocity gradient with the corrected kernel gradient G^-1 grad W (exact for linear fields, also at free surfaces)", "None", sph->gradient_correction, &sph->gradient_correction, NULL));
@@ -498,7 +517,14 @@ PetscErrorCode SPHSetUp(SPH sph)
   sph->has_solid = 0;
   for (PetscInt b = 0; b < sph->nbodies; b++)
     if (sph->bodies[b].kind == SPH_BODY_SOLID) sph->has_solid = 1;
+  sph->friction = 0;
+  for (PetscInt b = 0; b < sph->nbodies; b++)
+    if (sph->has_solid && sph->bodies[b].kind == SPH_BODY_WALL && sph->bodies[b].p.tan_delta >= 0) sph->friction = 1;
   PetscCall(SPHMaterialSetUpLayout_Private(sph));
+  if (sph->friction) { /* the interface normal stress of the friction law: one more history slot, after every model's */
+    sph->friction_slot = SPH_HOFF(sph->dim) + sph->nhist;
+    sph->nhist += 1;
+  }
   for (PetscInt b = 0; b < sph->nbodies; b++)
     PetscCheck(sph->bodies[b].refine.criterion != SPH_REFINE_PLASTIC || sph->bparams[b].ep >= 0, comm, PETSC_ERR_ARG_INCOMP, "body %s: -%srefine plastic_strain, but its material %s has no plastic strain", sph->bodies[b].name, sph->bodies[b].prefix, sph->bodies[b].material);
   sph->bs = 2 * sph->dim + 1 + (sph->has_solid ? 12 + sph->dim + sph->nhist : 0);
@@ -585,6 +611,7 @@ PetscErrorCode SPHView(SPH sph, PetscViewer viewer)
       if (bd->refine.criterion != SPH_REFINE_NONE) PetscCall(PetscViewerASCIIPrintf(viewer, ", refined by %s > %g up to level %" PetscInt_FMT, SPHRefineCriteria[bd->refine.criterion], (double)bd->refine.threshold, bd->refine.max_level));
       PetscCall(PetscViewerASCIIPrintf(viewer, "\n"));
     }
+    else if (bd->p.tan_delta >= 0) PetscCall(PetscViewerASCIIPrintf(viewer, ", interface friction delta %g deg, adhesion %g Pa, %" PetscInt_FMT " layers\n", (double)(PetscAtanReal(bd->p.tan_delta) * 180.0 / PETSC_PI), (double)bd->p.adhesion, bd->layers));
     else PetscCall(PetscViewerASCIIPrintf(viewer, ", %s, %" PetscInt_FMT " layers\n", SPHWallSlips[bd->p.slip], bd->layers));
     PetscCall(PetscViewerASCIIUseTabs(viewer, PETSC_TRUE));
   }

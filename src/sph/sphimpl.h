@@ -48,6 +48,8 @@ PETSC_EXTERN const char *const SPHWallSlips[];
 typedef struct {
   PetscInt  kind;     /* SPHBodyKind */
   PetscInt  slip;     /* SPHWallSlip, walls only */
+  PetscReal tan_delta; /* walls: Coulomb interface friction tan(delta) against solids (< 0: none, the -wall_slip condition; src/sph/rates.cpp) */
+  PetscReal adhesion;  /* walls with friction: the interface adhesion c_a [Pa] */
   PetscReal rho0;     /* reference density [kg/m^3] */
   PetscReal c0;       /* reference sound speed [m/s]; solids: the model's P-wave speed */
   PetscReal gamma;    /* Tait exponent (solids: 1, the linear EOS walls take from them) */
@@ -131,6 +133,11 @@ struct _p_SPH {
   PetscBool setupcalled;
   PetscInt  dim;
   PetscInt  bs;               /* state block size */
+  PetscInt  friction;         /* a wall with interface friction (-<wall>_friction_angle) in a case with solids (src/sph/rates.cpp) */
+  PetscInt  friction_slot;    /* ... the state offset of the solids' interface normal stress (the last history slot) */
+  PetscReal friction_length;  /* ... its relaxation slip length, in smoothing lengths [-] */
+  PetscReal friction_rest;    /* ... and its relaxation time at rest, in acoustic times h/c [-] */
+  PetscBool friction_init;    /* a drift pass that stores the normal stress itself, not its rate (SPHFrictionInitialise_Private) */
   PetscInt  has_solid;        /* the state carries [stress(6) strain(6) displacement(dim) history(nhist)] after rho */
   PetscInt  nhist;            /* length of the history block: the longest of the case's solid models' */
   std::vector<std::pair<std::string, PetscInt>> extra_outputs; /* output fields the models add (name, components) */

@@ -292,6 +292,7 @@ def cases(A, d, ck, case):
     # -- moving walls and body forces ---------------------------------------------------------------
     pd = case("paddle2d.yaml") + ["-sph_dp", "0.02", "-sph_max_steps", "3"] + out
     gt = case("hydrostatic_gate2d.yaml") + ["-sph_dp", "0.02", "-sph_max_steps", "3", "-sph_force_interval", "0"] + out
+    ic = case("incline_block2d.yaml") + ["-sph_dp", "0.01", "-sph_max_steps", "3", "-sph_force_interval", "0"] + out
 
     def table(name, text):
         p = path(name)
@@ -322,6 +323,14 @@ def cases(A, d, ck, case):
         (gt + ["-gate_motion", "free", "-gate_body_density", "500", "-gate_constrain", "x,spin"], "-gate_constrain spin is not one of x, y, rotation"),
         (gt + ["-gate_motion", "free", "-gate_body_density", "500", "-gate_load", "1,2,3"], "-gate_load 1,2,3 has more than the 2 values it takes"),
         (case("dambreak3d.yaml") + ["-sph_dp", "0.0146", "-sph_max_steps", "3", "-tank_angular_velocity", "1", "-tank_rotation_axis", "0,0,0"] + out, "-tank_rotation_axis (0., 0., 0.) is not a direction"),
+        (ic + ["-floor_friction_angle", "90"], "-floor_friction_angle 90. is outside [0, 90) (degrees)"),
+        (ic + ["-floor_friction_angle", "-5"], "-floor_friction_angle -5. is outside [0, 90) (degrees)"),
+        (ic + ["-floor_friction_angle", "nan"], "-floor_friction_angle"),
+        (ic + ["-floor_adhesion", "-1"], "-floor_adhesion -1. must be finite and >= 0 (Pa)"),
+        (ic + ["-floor_adhesion", "inf"], "-floor_adhesion"),
+        (case("passive_wall2d.yaml") + ["-sph_dp", "0.05", "-sph_max_steps", "3", "-wall_adhesion", "100"] + out, "-wall_adhesion needs -wall_friction_angle"),
+        (ic + ["-sph_friction_slip_length", "0"], "-sph_friction_slip_length 0. is outside (0, 1000]"),
+        (ic + ["-sph_friction_rest_time", "-1"], "-sph_friction_rest_time -1. is outside (0, 1e6]"),
     ]:
         add(args, want)
 

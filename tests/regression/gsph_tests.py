@@ -1225,6 +1225,50 @@ def test_footing():
         fail("2 ranks give another pressure history")
 
 
+def test_interface_friction():
+    """Coulomb friction between a solid and a wall (examples/incline_block2d.yaml at dp = 1 cm, beta =
+    20 deg): the elastic block slides by a t^2/2 with a = g (sin beta - cos beta tan delta) within 3%
+    at delta = 0 (smooth) and 10 deg, and with a = g sin beta - c_a L/m for adhesion alone (c_a = 200
+    Pa: the interface's area counted right); the plane's friction F_x/F_y is tan(delta) within 3%
+    while it slides; at delta = 25 deg > beta it stays (under 0.5 mm) and F_x/F_y = tan(beta); 2
+    ranks give the 1-rank slide to 1e-9 m."""
+    g, beta, t_end, m, L = 9.81, math.radians(20), 0.3, 20.0, 0.2
+    common = ["-sph_dp", "0.01", "-sph_end_time", str(t_end), "-sph_output_interval", "0", "-sph_force_interval", "10", "-sph_monitor", "0"]
+    cases = [("smooth", ["-floor_friction_angle", "0"], 0.0, 0.0, 1), ("delta10", [], 10.0, 0.0, 1), ("delta10_2r", [], 10.0, 0.0, 2),
+             ("adhesion", ["-floor_friction_angle", "0", "-floor_adhesion", "200"], 0.0, 200.0, 1), ("delta25", ["-floor_friction_angle", "25"], 25.0, 0.0, 1)]
+    slide = {}
+    for tag, extra, delta, ca, ranks in cases:
+        d = fresh("incline_" + tag)
+        s = os.path.join(d, "summary.json")
+        run(case("incline_block2d.yaml") + common + extra + ["-sph_output_dir", d, "-sph_summary", s], ranks=ranks)
+        S = summary(s)
+        u = S["probe"]["displacement"][0]
+        t, fx, fy = body_history(S, "floor")
+        w = t > 0.05
+        ratio = fx[w].mean() / -fy[w].mean()
+        td = math.tan(math.radians(delta))
+        a = g * math.sin(beta) - g * math.cos(beta) * td - ca * L / m
+        slide[tag] = u
+        if a > 0:
+            exact = 0.5 * a * t_end ** 2
+            want = td if ca == 0 else ca * L / (-fy[w].mean())
+            print("%-10s slide %.4f m (a t^2/2 = %.4f m, %+.2f%%), F_x/F_y %.4f (expected %.4f, %+.2f%%)" % (tag, u, exact, 100 * (u / exact - 1), ratio, want, 100 * (ratio - want) / max(want, 1e-300) if want else 0))
+            if abs(u / exact - 1) > 0.03:
+                fail("%s: the block's slide is not a t^2/2 within 3%%" % tag)
+            if abs(ratio - want) > 0.03 * max(want, math.tan(beta) * 0.1):
+                fail("%s: the plane's friction is not within 3%% of its Coulomb limit" % tag)
+        else:
+            print("%-10s slide %.2e m (at rest), F_x/F_y %.4f (tan beta %.4f)" % (tag, u, ratio, math.tan(beta)))
+            if abs(u) > 5e-4:
+                fail("%s: the block slides although delta > beta" % tag)
+            if abs(ratio / math.tan(beta) - 1) > 0.03:
+                fail("%s: the plane does not carry the block's weight along it" % tag)
+    dev = abs(slide["delta10_2r"] - slide["delta10"])
+    print("2 ranks against 1: slides differ by %.2e m" % dev)
+    if dev > 1e-9:
+        fail("2 ranks give another slide")
+
+
 def test_passive_pressure():
     """Earth pressure on a smooth wall (examples/passive_wall2d.yaml at H = 10 dp): at rest the sand's
     thrust is K0 gamma H^2/2 within 6%; pushed into the sand by 1% to 6% of H it holds Rankine's
