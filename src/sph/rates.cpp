@@ -90,6 +90,11 @@ static void PackNeighbourData(SPH sph, const RecordLayout &lay)
       for (PetscInt k = 0; k < 6; k++) q[lay.sig + k] = Dp[6 + k] / (Dp[1] * Dp[1]);
       q[lay.gsh]     = sph->bparams[B[p]].kind == SPH_BODY_SOLID ? sph->bparams[B[p]].G : 0.0;
       q[lay.gsh + 1] = 0.0;
+      if (q[Q_FRIC] != 0) { /* a frictional wall particle's own normal (its state's strain slots, SPHFrictionInitialise_Private) where the solids' pass reads no shear modulus or p/rho^2 */
+        q[lay.gsh]     = x[SPH_EOFF(dim)];
+        q[lay.gsh + 1] = x[SPH_EOFF(dim) + 1];
+        q[Q_PR]        = dim == 3 ? x[SPH_EOFF(dim) + 2] : 0.0;
+      }
     }
     if (lay.has_art) { /* solids only: walls and fluids carry no artificial stress */
       gsph::solid::Voigt6 R = gsph::solid::Voigt6::Zero();
@@ -375,8 +380,12 @@ static inline void CorrectGradient(const PetscReal G[3][3], PetscReal L[3][3])
    - kinematics: in the velocity gradient each such pair sees v_w' = v_i - ((v_i - v_w).n_i) n_i,
      the wall's normal velocity and i's own tangential one (as continuity, which keeps v_w): the
      wall resists the normal approach and adds no tangential shearing;
-   - tractions: of the pairs' acceleration a_w (stress, artificial viscosity) only the normal part
-     a_n = a_w.n_i is kept; the tangential one is Coulomb's law per particle, f, which sticks (stops
+   - tractions: of each pair's acceleration a_iw (stress, artificial viscosity) only the normal part
+     is kept, along the wall particle's own normal n_w (the gradient of its body's kernel sum, set at
+     the start and turned with the body, src/boundary/wall.cpp: at a corner each face pushes along
+     its own normal, where one normal per particle, the bisector, would drop the difference of the
+     two pushes), or along n_i where the wall particle has none (deep in a thick wall); their sum is a_N, a_n = a_N.n_i. The tangential part is Coulomb's law per particle, f,
+     which sticks (stops
      i's tangential velocity relative to the wall, v_t, and cancels the tangential part a_t of every
      other acceleration of i) while that takes less than the interface's strength,
        f = -(a_t + v_t/tau),  tau = h_i/c_i (a few steps: the residual slip decays smoothly),
@@ -396,7 +405,7 @@ static inline void CorrectGradient(const PetscReal G[3][3], PetscReal L[3][3])
      the particle scale (Adams 1995, J. Appl. Mech. 62:867): measured here, the bottom layer of a
      block sliding at delta = 10 deg zig-zagged with alternating normal forces 25 times its weight,
      and the friction those fed stopped the block within 0.12 s (analytical: still sliding).
-   -m_i (a_n n_i + f) goes on the wall bodies, at the mean position of i's wall neighbours, shared
+   -m_i (a_N + f) goes on the wall bodies, at the mean position of i's wall neighbours, shared
    by their weights. delta = 0 without adhesion: a smooth wall. The stick is a demand, not a
    velocity condition, so there is no stick-slip chatter from step to step; its error is the wall's
    own acceleration (a body driven by the soil), which the v_t/tau term absorbs. */
@@ -420,9 +429,10 @@ struct SolidPass {
 
   /* particle i's pairs with frictional walls (FRIC) */
   struct Fric {
-    PetscReal ws, gw[3], aw[3], vw[3]; /* sum of the weights -V_w F_iw, g_i, sum a_w, weighted wall velocity */
+    PetscReal ws, gw[3], aw[3], vw[3]; /* sum of the weights -V_w F_iw, g_i, sum a_w (pairs without a wall normal), weighted wall velocity */
+    PetscReal aN[3];                   /* sum of the pairs' accelerations along their wall particle's own normal */
     PetscReal sg[6];                   /* weighted wall stress (Voigt): the interface's normal stress */
-    PetscReal Mv[DIM][DIM];            /* sum V_w F_iw (v_i - v_w) (x) x_iw: the mirrored velocity gradient is -2 n (x) n.Mv */
+    PetscReal Mv[DIM][DIM];            /* sum V_w F_iw (v_i - v_w) (x) x_iw: the wall's share of the velocity gradient is -n (x) n.Mv */
     PetscInt  ns, slot[4], body[4];    /* the wall bodies: reaction slot, body (the fourth takes any further ones) */
     PetscReal sw[4], sx[4][3];         /* their weights and weighted positions */
   };
@@ -522,7 +532,7 @@ struct SolidPass {
       Fric &f = L.fr;
       f.ws = 0;
       f.ns = 0;
-      for (PetscInt d = 0; d < 3; d++) f.gw[d] = f.aw[d] = f.vw[d] = 0;
+      for (PetscInt d = 0; d < 3; d++) f.gw[d] = f.aw[d] = f.vw[d] = f.aN[d] = 0;
       for (PetscInt c = 0; c < 6; c++) f.sg[c] = 0;
       for (PetscInt a = 0; a < DIM; a++)
         for (PetscInt b = 0; b < DIM; b++) f.Mv[a][b] = 0;
@@ -569,9 +579,17 @@ struct SolidPass {
       L.drho += qj[Q_M] * vr * p.F;
     }
     if (PHASE != SPH_RATES_DRIFT) {
-      PetscReal ai[3] = {0, 0, 0};
+      PetscReal       ai[3] = {0, 0, 0}, an = 0, nn = 0;
+      const PetscReal nw[3] = {qj[lay.gsh], qj[lay.gsh + 1], DIM == 3 ? qj[Q_PR] : 0.0};
       Momentum(p, L, ai);
-      for (PetscInt d = 0; d < DIM; d++) f.aw[d] += ai[d];
+      for (PetscInt d = 0; d < DIM; d++) {
+        an += ai[d] * nw[d];
+        nn += nw[d] * nw[d];
+      }
+      if (nn > 0.25) /* the pair's normal part along its wall particle's normal: at a corner each face pushes along its own */
+        for (PetscInt d = 0; d < DIM; d++) f.aN[d] += an * nw[d];
+      else /* deep in a wall, or at a thin edge: along i's normal (Friction) */
+        for (PetscInt d = 0; d < DIM; d++) f.aw[d] += ai[d];
     }
   }
   void pairWall(PetscInt i, const gsph::Pair<DIM> &p, Local &L) const
@@ -620,10 +638,11 @@ struct SolidPass {
     const PetscReal st = L.ui[fslot]; /* the friction law's normal stress (state) */
     if (PHASE != SPH_RATES_KICK) fi[fslot] = finit ? sn : (vt / flen + L.ci / frest) / L.qi[Q_H] * (sn - st);
     if (PHASE == SPH_RATES_DRIFT) return;
-    PetscReal an = 0, ao[3] = {0, 0, 0}, aon = 0, fs[3] = {0, 0, 0}, fm = 0, tand = 0, ca = 0;
+    PetscReal an = 0, aN[3] = {0, 0, 0}, ao[3] = {0, 0, 0}, aon = 0, fs[3] = {0, 0, 0}, fm = 0, tand = 0, ca = 0;
     for (PetscInt d = 0; d < DIM; d++) an += f.aw[d] * n[d];
+    for (PetscInt d = 0; d < DIM; d++) aN[d] = f.aN[d] + an * n[d]; /* the walls' normal push */
     for (PetscInt d = 0; d < DIM; d++) {
-      ao[d] = L.acc[d] + an * n[d] + (g[d] - damp * L.vi[d]); /* everything but the friction */
+      ao[d] = L.acc[d] + aN[d] + (g[d] - damp * L.vi[d]); /* everything but the friction */
       aon += ao[d] * n[d];
     }
     const PetscReal tau = L.qi[Q_H] / L.ci;
@@ -640,7 +659,7 @@ struct SolidPass {
     const PetscReal s   = fm > lim ? lim / fm : 1.0; /* slips: Coulomb's limit */
     PetscReal fw[3] = {0, 0, 0};
     for (PetscInt d = 0; d < DIM; d++) {
-      fw[d] = an * n[d] + s * fs[d];
+      fw[d] = aN[d] + s * fs[d];
       L.acc[d] += fw[d];
     }
     if (!react.out) return;

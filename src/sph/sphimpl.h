@@ -289,6 +289,7 @@ PETSC_INTERN PetscErrorCode SPHHaloUpdateDerived_Private(SPH);
 PETSC_INTERN PetscErrorCode SPHHaloUpdateGradient_Private(SPH);
 PETSC_INTERN PetscErrorCode SPHNeighboursBuild_Private(SPH);         /* partition/neighbours.cpp */
 PETSC_INTERN PetscErrorCode SPHComputeDerived_Private(SPH);          /* boundary/wall.cpp */
+PETSC_INTERN PetscErrorCode SPHWallNormals_Private(SPH, PetscReal *); /* boundary/wall.cpp: the frictional walls' own normals into the owned state u */
 PETSC_INTERN PetscErrorCode SPHRigidBodySetFromOptions_Private(SPH, SPHBody *, PetscInt); /* boundary/rigid.cpp */
 PETSC_INTERN PetscErrorCode SPHRigidSetFromOptions_Private(SPH, PetscOptionItems *);
 PETSC_INTERN PetscErrorCode SPHRigidSetUp_Private(SPH);

@@ -1231,7 +1231,9 @@ def test_interface_friction():
     at delta = 0 (smooth) and 10 deg, and with a = g sin beta - c_a L/m for adhesion alone (c_a = 200
     Pa: the interface's area counted right); the plane's friction F_x/F_y is tan(delta) within 3%
     while it slides; at delta = 25 deg > beta it stays (under 0.5 mm) and F_x/F_y = tan(beta); 2
-    ranks give the 1-rank slide to 1e-9 m."""
+    ranks give the 1-rank slide to 1e-9 m. A tall column of sand (H/L = 4, phi = 45 deg) collapsed along
+    a rough back wall (delta = phi, examples/column_rough_wall2d.yaml): at 1.6 s it is at rest (under
+    2 cm/s) and the soil within 2 dp of the wall stands at most 2 dp above the deposit next to it."""
     g, beta, t_end, m, L = 9.81, math.radians(20), 0.3, 20.0, 0.2
     common = ["-sph_dp", "0.01", "-sph_end_time", str(t_end), "-sph_output_interval", "0", "-sph_force_interval", "10", "-sph_monitor", "0"]
     cases = [("smooth", ["-floor_friction_angle", "0"], 0.0, 0.0, 1), ("delta10", [], 10.0, 0.0, 1), ("delta10_2r", [], 10.0, 0.0, 2),
@@ -1267,6 +1269,25 @@ def test_interface_friction():
     print("2 ranks against 1: slides differ by %.2e m" % dev)
     if dev > 1e-9:
         fail("2 ranks give another slide")
+    # a tall column (a = H/L = 4) collapsing along a rough back wall (delta = phi): the wall holds
+    # soil only up to its strength, so nothing stays stuck on it above the deposit, and all is at rest
+    d = fresh("column_rough")
+    run(case("column_rough_wall2d.yaml") + ["-sph_output_interval", "1.6", "-sph_output_format", "hdf5", "-sph_monitor", "0", "-sph_output_dir", d])
+    with h5py.File(last_h5(d), "r") as h:
+        x = np.asarray(h["/particles/position"])
+        v = np.asarray(h["/particle_fields/velocity"])
+        soil = np.asarray(h["/particle_fields/body"]).ravel() == 0
+    x, v = x[soil], v[soil]
+    dp = 0.004
+    wall_h = x[x[:, 0] < 2 * dp, 1].max()
+    bulk_h = np.median([x[(x[:, 0] >= k * dp) & (x[:, 0] < (k + 1) * dp), 1].max() for k in range(2, 8)])
+    vmax = np.abs(v).max()
+    print("column along a rough wall at 1.6 s: soil height within 2 dp of the wall %.4f m, 2-8 dp from it %.4f m (median of the columns' tops; "
+          "a bonded no-slip wall: 0.125 against 0.100 m); fastest soil particle %.4f m/s" % (wall_h, bulk_h, vmax))
+    if wall_h > bulk_h + 2 * dp:
+        fail("soil stays stuck on the rough wall above the deposit")
+    if vmax > 0.02:
+        fail("the collapsed column is still moving at 1.6 s")
 
 
 def test_passive_pressure():
