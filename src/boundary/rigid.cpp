@@ -509,6 +509,13 @@ PetscErrorCode SPHRigidPlace_Private(SPH sph, PetscReal *u, PetscReal t1, PetscR
     MotionVelocity(m, dim, t2, mp.V, &w);
     for (PetscInt d = 0; d < 3; d++) mp.w[d] = w * mp.axis[d];
   }
+  for (PetscInt b = 0; b < sph->nbodies; b++) /* the rigid motion the pair loops see (interface friction, src/sph/rates.cpp) */
+    if (sph->rigid->body[b].rigid)
+      for (PetscInt d = 0; d < 3; d++) {
+        sph->bparams[b].rv[d] = map[b].V[d];
+        sph->bparams[b].rw[d] = map[b].w[d];
+        sph->bparams[b].rc[d] = map[b].c2[d];
+      }
   PetscCall(DMSwarmGetLocalSize(sph->sw, &n));
   PetscCall(DMSwarmGetField(sph->sw, SPH_FIELD_BODY, NULL, NULL, (void **)&body));
 #pragma omp parallel for schedule(static)
@@ -523,12 +530,6 @@ PetscErrorCode SPHRigidPlace_Private(SPH sph, PetscReal *u, PetscReal t1, PetscR
       for (PetscInt d = 0; d < 3; d++) y[d] = r[d];
     if (t2 != t1) /* t1 = t2 (set-up, restart): the velocities only, the positions kept bit for bit */
       for (PetscInt d = 0; d < dim; d++) up[d] = mp.c2[d] + y[d];
-    if (t2 != t1 && mp.dth != 0 && sph->has_solid && sph->bparams[b].tan_delta >= 0) { /* a frictional wall's normal turns with it (src/boundary/wall.cpp) */
-      PetscReal nv[3] = {0, 0, 0}, ny[3];
-      for (PetscInt d = 0; d < dim; d++) nv[d] = up[SPH_EOFF(dim) + d];
-      Rotate(dim, mp.axis, mp.dth, nv, ny);
-      for (PetscInt d = 0; d < dim; d++) up[SPH_EOFF(dim) + d] = ny[d];
-    }
     for (PetscInt d = 0; d < dim; d++) y[d] = up[d] - mp.c2[d]; /* the velocity from the stored position alone: a restart recomputes it bit for bit */
     Cross(mp.w, y, wr);
     for (PetscInt d = 0; d < dim; d++) up[dim + d] = mp.V[d] + wr[d];

@@ -38,8 +38,6 @@
 */
 #include "../sph/sphimpl.h"
 #include "../sph/traverse.h"
-#include <unordered_map>
-#include <vector>
 
 /* The extrapolation to the owned wall particles from their fluid and solid neighbours: a pass of
    the pair traversal (src/sph/traverse.h) over the state, reading W. */
@@ -158,71 +156,5 @@ PetscErrorCode SPHComputeDerived_Private(SPH sph)
     gsph::Traverse<DIM>(sph, gsph::StateSource(sph), K, pass);
   });
   PetscCall(SPHHaloUpdateDerived_Private(sph));
-  PetscFunctionReturn(0);
-}
-
-/* The own normal of the particles of the walls with interface friction (src/sph/rates.cpp): the
-   gradient of the body's own kernel sum, n_w = -sum_k V_k grad_w W_wk over its particles k, out of
-   the wall (exact on a plane, the bisector at a corner), normalised where |n_w| h > 0.05 (zero deep
-   inside a thick wall). The neighbour lists hold no wall-wall pairs, so the body's particles (owned
-   and ghosts: the halo covers the support) are binned here, once. Kept in the wall particle's state
-   (its strain slots, which walls do not use) from the start on: it turns with a rigid body
-   (src/boundary/rigid.cpp) and a restart reads it back. */
-PetscErrorCode SPHWallNormals_Private(SPH sph, PetscReal *u)
-{
-  const PetscInt   dim = sph->dim, bs = sph->bs, nt = sph->nown + sph->nghost;
-  const PetscReal *X = sph->X.data(), *M = sph->M.data(), *H = sph->H.data();
-  const PetscInt  *B = sph->B.data();
-  const PetscReal  kappa = sph->kernel.kappa;
-  PetscReal        hmax = 0;
-
-  PetscFunctionBegin;
-  std::vector<PetscInt> walls;
-  for (PetscInt p = 0; p < nt; p++)
-    if (sph->bparams[B[p]].kind == SPH_BODY_WALL && sph->bparams[B[p]].tan_delta >= 0) {
-      walls.push_back(p);
-      hmax = PetscMax(hmax, H[p]);
-    }
-  if (walls.empty()) PetscFunctionReturn(0);
-  const PetscReal cell = kappa * hmax;
-  auto key = [&](const PetscReal *x, const PetscInt o[3]) {
-    long long k = 0;
-    for (PetscInt d = 0; d < 3; d++) k = k * 2097152LL + (long long)(d < dim ? PetscFloorReal(x[d] / cell) + o[d] + 1048576 : 0);
-    return k;
-  };
-  const PetscInt                                      zero[3] = {0, 0, 0};
-  std::unordered_map<long long, std::vector<PetscInt>> bins;
-  for (PetscInt p : walls) bins[key(X + (size_t)p * bs, zero)].push_back(p);
-  gsph::WithKernel(sph, [&](auto K, auto Dm) {
-    constexpr int DIM = decltype(Dm)::value;
-    for (PetscInt p : walls) {
-      if (p >= sph->nown) continue;
-      const PetscReal *xp = X + (size_t)p * bs;
-      PetscReal        n[3] = {0, 0, 0};
-      PetscInt         o[3] = {0, 0, 0};
-      for (o[0] = -1; o[0] <= 1; o[0]++)
-        for (o[1] = -1; o[1] <= 1; o[1]++)
-          for (o[2] = (DIM == 3 ? -1 : 0); o[2] <= (DIM == 3 ? 1 : 0); o[2]++) {
-            auto it = bins.find(key(xp, o));
-            if (it == bins.end()) continue;
-            for (PetscInt k : it->second) {
-              if (k == p || B[k] != B[p]) continue;
-              const PetscReal *xk = X + (size_t)k * bs, hij = 0.5 * (H[p] + H[k]);
-              PetscReal        r[3] = {0, 0, 0}, r2 = 0;
-              for (PetscInt d = 0; d < DIM; d++) {
-                r[d] = xp[d] - xk[d];
-                r2 += r[d] * r[d];
-              }
-              if (r2 >= kappa * kappa * hij * hij) continue;
-              const PetscReal VF = M[k] / xk[2 * DIM] * K.F(PetscSqrtReal(r2), hij);
-              for (PetscInt d = 0; d < DIM; d++) n[d] -= VF * r[d];
-            }
-          }
-      PetscReal nn = 0;
-      for (PetscInt d = 0; d < DIM; d++) nn += n[d] * n[d];
-      nn = PetscSqrtReal(nn);
-      for (PetscInt d = 0; d < DIM; d++) u[(size_t)p * bs + SPH_EOFF(DIM) + d] = nn * H[p] > 0.05 ? n[d] / nn : 0.0;
-    }
-  });
   PetscFunctionReturn(0);
 }

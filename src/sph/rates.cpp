@@ -90,11 +90,6 @@ static void PackNeighbourData(SPH sph, const RecordLayout &lay)
       for (PetscInt k = 0; k < 6; k++) q[lay.sig + k] = Dp[6 + k] / (Dp[1] * Dp[1]);
       q[lay.gsh]     = sph->bparams[B[p]].kind == SPH_BODY_SOLID ? sph->bparams[B[p]].G : 0.0;
       q[lay.gsh + 1] = 0.0;
-      if (q[Q_FRIC] != 0) { /* a frictional wall particle's own normal (its state's strain slots, SPHFrictionInitialise_Private) where the solids' pass reads no shear modulus or p/rho^2 */
-        q[lay.gsh]     = x[SPH_EOFF(dim)];
-        q[lay.gsh + 1] = x[SPH_EOFF(dim) + 1];
-        q[Q_PR]        = dim == 3 ? x[SPH_EOFF(dim) + 2] : 0.0;
-      }
     }
     if (lay.has_art) { /* solids only: walls and fluids carry no artificial stress */
       gsph::solid::Voigt6 R = gsph::solid::Voigt6::Zero();
@@ -380,11 +375,10 @@ static inline void CorrectGradient(const PetscReal G[3][3], PetscReal L[3][3])
    - kinematics: in the velocity gradient each such pair sees v_w' = v_i - ((v_i - v_w).n_i) n_i,
      the wall's normal velocity and i's own tangential one (as continuity, which keeps v_w): the
      wall resists the normal approach and adds no tangential shearing;
-   - tractions: of each pair's acceleration a_iw (stress, artificial viscosity) only the normal part
-     is kept, along the wall particle's own normal n_w (the gradient of its body's kernel sum, set at
-     the start and turned with the body, src/boundary/wall.cpp: at a corner each face pushes along
-     its own normal, where one normal per particle, the bisector, would drop the difference of the
-     two pushes), or along n_i where the wall particle has none (deep in a thick wall); their sum is a_N, a_n = a_N.n_i. The tangential part is Coulomb's law per particle, f,
+   - tractions: of the wall pairs' acceleration a_w (stress, artificial viscosity) only the normal
+     part a_N = (a_w.n_i) n_i is kept (the wall particles' own normals, from their body's kernel sum,
+     were tried for a corner's two faces and dropped: along the sharpened edge of the cutting blade
+     their scatter made its forces erratic); the tangential one is Coulomb's law per particle, f,
      which sticks (stops
      i's tangential velocity relative to the wall, v_t, and cancels the tangential part a_t of every
      other acceleration of i) while that takes less than the interface's strength,
@@ -429,10 +423,9 @@ struct SolidPass {
 
   /* particle i's pairs with frictional walls (FRIC) */
   struct Fric {
-    PetscReal ws, gw[3], aw[3], vw[3]; /* sum of the weights -V_w F_iw, g_i, sum a_w (pairs without a wall normal), weighted wall velocity */
-    PetscReal aN[3];                   /* sum of the pairs' accelerations along their wall particle's own normal */
+    PetscReal ws, gw[3], aw[3], vw[3]; /* sum of the weights -V_w F_iw, g_i, sum a_w, weighted velocity of the walls that are not rigid */
     PetscReal sg[6];                   /* weighted wall stress (Voigt): the interface's normal stress */
-    PetscReal Mv[DIM][DIM];            /* sum V_w F_iw (v_i - v_w) (x) x_iw: the wall's share of the velocity gradient is -n (x) n.Mv */
+    PetscReal Mv[DIM][DIM];            /* sum V_w F_iw v_w (x) x_iw (the wall's share of the velocity gradient, Friction) */
     PetscInt  ns, slot[4], body[4];    /* the wall bodies: reaction slot, body (the fourth takes any further ones) */
     PetscReal sw[4], sx[4][3];         /* their weights and weighted positions */
   };
@@ -532,7 +525,7 @@ struct SolidPass {
       Fric &f = L.fr;
       f.ws = 0;
       f.ns = 0;
-      for (PetscInt d = 0; d < 3; d++) f.gw[d] = f.aw[d] = f.vw[d] = f.aN[d] = 0;
+      for (PetscInt d = 0; d < 3; d++) f.gw[d] = f.aw[d] = f.vw[d] = 0;
       for (PetscInt c = 0; c < 6; c++) f.sg[c] = 0;
       for (PetscInt a = 0; a < DIM; a++)
         for (PetscInt b = 0; b < DIM; b++) f.Mv[a][b] = 0;
@@ -564,7 +557,7 @@ struct SolidPass {
     }
     for (PetscInt d = 0; d < DIM; d++) {
       f.gw[d] += VF * p.r[d];
-      f.vw[d] += w * qj[Q_V + d];
+      if (!bp[B[p.j]].rigid) f.vw[d] += w * qj[Q_V + d];
       f.sx[k][d] += w * qj[Q_X + d];
     }
     if (PHASE != SPH_RATES_KICK) {
@@ -572,24 +565,16 @@ struct SolidPass {
       for (PetscInt a = 0; a < DIM; a++) {
         vr += (L.vi[a] - qj[Q_V + a]) * p.r[a];
         for (PetscInt b = 0; b < DIM; b++) {
-          f.Mv[a][b] += VF * (L.vi[a] - qj[Q_V + a]) * p.r[b];
+          f.Mv[a][b] += VF * qj[Q_V + a] * p.r[b];
           if (correct) L.G[a][b] -= VF * p.r[a] * p.r[b];
         }
       }
       L.drho += qj[Q_M] * vr * p.F;
     }
     if (PHASE != SPH_RATES_DRIFT) {
-      PetscReal       ai[3] = {0, 0, 0}, an = 0, nn = 0;
-      const PetscReal nw[3] = {qj[lay.gsh], qj[lay.gsh + 1], DIM == 3 ? qj[Q_PR] : 0.0};
+      PetscReal ai[3] = {0, 0, 0};
       Momentum(p, L, ai);
-      for (PetscInt d = 0; d < DIM; d++) {
-        an += ai[d] * nw[d];
-        nn += nw[d] * nw[d];
-      }
-      if (nn > 0.25) /* the pair's normal part along its wall particle's normal: at a corner each face pushes along its own */
-        for (PetscInt d = 0; d < DIM; d++) f.aN[d] += an * nw[d];
-      else /* deep in a wall, or at a thin edge: along i's normal (Friction) */
-        for (PetscInt d = 0; d < DIM; d++) f.aw[d] += ai[d];
+      for (PetscInt d = 0; d < DIM; d++) f.aw[d] += ai[d];
     }
   }
   void pairWall(PetscInt i, const gsph::Pair<DIM> &p, Local &L) const
@@ -615,13 +600,6 @@ struct SolidPass {
     gn = PetscSqrtReal(gn);
     if (gn > 0)
       for (PetscInt d = 0; d < DIM; d++) n[d] = -f.gw[d] / gn;
-    if (PHASE != SPH_RATES_KICK) { /* L += -n (x) (n . Mv) */
-      for (PetscInt b = 0; b < DIM; b++) {
-        PetscReal t = 0;
-        for (PetscInt c = 0; c < DIM; c++) t += n[c] * f.Mv[c][b];
-        for (PetscInt a = 0; a < DIM; a++) L.L[a][b] -= n[a] * t;
-      }
-    }
     /* the interface's normal stress at i now, the mean of i's and its wall neighbours' (the interface
        lies between them: the wall's alone, extrapolated with the weight of the soil above it, is too
        high by rho g_n dp/2), and i's slip velocity */
@@ -629,9 +607,29 @@ struct SolidPass {
     for (PetscInt a = 0; a < DIM; a++)
       for (PetscInt b = 0; b < DIM; b++) sn -= n[a] * (f.sg[vi[a][b]] / f.ws + L.rhoi * L.rhoi * L.qi[lay.sig + vi[a][b]]) * n[b];
     sn = PetscMax(0.5 * sn, 0.0);
+    /* the wall's velocity at i: a rigid body's field V + w x (x_i - c) (its particles' mean velocity
+       belongs to their mean position, below i: a block held by a turning plane crept at w dp/2),
+       otherwise its particles' weighted mean */
+    PetscReal vwi[3] = {0, 0, 0};
+    for (PetscInt k = 0; k < f.ns; k++) {
+      const SPHBodyParams *b = &bp[f.body[k]];
+      if (!b->rigid) continue;
+      PetscReal r[3] = {0, 0, 0};
+      for (PetscInt d = 0; d < DIM; d++) r[d] = L.qi[Q_X + d] - b->rc[d];
+      const PetscReal wr[3] = {b->rw[1] * r[2] - b->rw[2] * r[1], b->rw[2] * r[0] - b->rw[0] * r[2], b->rw[0] * r[1] - b->rw[1] * r[0]};
+      for (PetscInt d = 0; d < DIM; d++) vwi[d] += f.sw[k] * (b->rv[d] + wr[d]);
+    }
     for (PetscInt d = 0; d < DIM; d++) {
-      vr[d] = L.vi[d] - f.vw[d] / f.ws;
+      vwi[d] = (vwi[d] + f.vw[d]) / f.ws; /* f.vw: the particles of the bodies that are not rigid */
+      vr[d]  = L.vi[d] - vwi[d];
       vrn += vr[d] * n[d];
+    }
+    if (PHASE != SPH_RATES_KICK) {
+      /* the pairs see v_w' = v_w + (v_i - v_w(x_i)) - ((v_i - v_w(x_i)).n) n: the wall's own motion
+         (a turning body's spin, no strain) plus i's tangential slip, without its normal approach:
+         L += sum V F (v_w' - v_i) (x) x_iw = Mv - v_w(x_i) (x) g - (v_rel.n) n (x) g */
+      for (PetscInt a = 0; a < DIM; a++)
+        for (PetscInt b = 0; b < DIM; b++) L.L[a][b] += f.Mv[a][b] - (vwi[a] + vrn * n[a]) * f.gw[b];
     }
     for (PetscInt d = 0; d < DIM; d++) vt += (vr[d] - vrn * n[d]) * (vr[d] - vrn * n[d]);
     vt = PetscSqrtReal(vt);
@@ -640,7 +638,7 @@ struct SolidPass {
     if (PHASE == SPH_RATES_DRIFT) return;
     PetscReal an = 0, aN[3] = {0, 0, 0}, ao[3] = {0, 0, 0}, aon = 0, fs[3] = {0, 0, 0}, fm = 0, tand = 0, ca = 0;
     for (PetscInt d = 0; d < DIM; d++) an += f.aw[d] * n[d];
-    for (PetscInt d = 0; d < DIM; d++) aN[d] = f.aN[d] + an * n[d]; /* the walls' normal push */
+    for (PetscInt d = 0; d < DIM; d++) aN[d] = an * n[d]; /* the walls' normal push */
     for (PetscInt d = 0; d < DIM; d++) {
       ao[d] = L.acc[d] + aN[d] + (g[d] - damp * L.vi[d]); /* everything but the friction */
       aon += ao[d] * n[d];

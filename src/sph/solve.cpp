@@ -339,8 +339,7 @@ static PetscErrorCode SPHMonitorCall(SPH sph)
 static PetscBool SPHEndReached(SPH sph) { return (PetscBool)(sph->time >= sph->end_time * (1 - 1e-12)); }
 
 /* The interface normal stress of the friction law at the start (src/sph/rates.cpp): the
-   interface's own, not 0, which would let a block that friction holds slide until it has relaxed;
-   and the frictional walls' own normals (src/boundary/wall.cpp). */
+   interface's own, not 0, which would let a block that friction holds slide until it has relaxed. */
 static PetscErrorCode SPHFrictionInitialise(SPH sph, Vec U)
 {
   std::vector<PetscReal> f((size_t)sph->nown * sph->bs);
@@ -352,7 +351,6 @@ static PetscErrorCode SPHFrictionInitialise(SPH sph, Vec U)
   PetscCall(SPHComputeRates_Private(sph, sph->time, u, f.data(), SPH_RATES_DRIFT));
   sph->friction_init = PETSC_FALSE;
   for (PetscInt p = 0; p < sph->nown; p++) u[(size_t)p * sph->bs + sph->friction_slot] = f[(size_t)p * sph->bs + sph->friction_slot];
-  PetscCall(SPHWallNormals_Private(sph, u)); /* from the positions the rates just brought to the ghosts */
   PetscCall(VecRestoreArray(U, &u));
   PetscFunctionReturn(0);
 }

@@ -141,6 +141,7 @@ static PetscErrorCode SPHBodySetFromOptions(SPH sph, SPHBody *b, PetscReal dp_de
   b->open_top = PETSC_TRUE;
   b->p.tan_delta = -1.0; /* walls only: -friction_angle */
   b->p.adhesion  = 0.0;
+  for (PetscInt d = 0; d < 3; d++) b->p.rv[d] = b->p.rw[d] = b->p.rc[d] = 0.0;
   PetscCall(PetscStrcpy(b->material, "fluid"));
   PetscCall(SPHBodyReadGeometry_Private(sph, b, PETSC_TRUE));
   PetscOptionsBegin(comm, b->prefix, "Body", "SPH");

@@ -56,6 +56,7 @@ typedef struct {
   PetscReal B;        /* Tait stiffness rho0 c0^2 / gamma [Pa] */
   PetscInt  rigid;    /* walls: moved by a rigid motion law (src/boundary/rigid.cpp), not drifted */
   PetscInt  wslot;    /* walls: index among the wall bodies (the reaction force's slot); -1 otherwise */
+  PetscReal rv[3], rw[3], rc[3]; /* rigid walls: velocity of the reference point, angular velocity, reference point (src/boundary/rigid.cpp; the friction's wall velocity at a soil particle) */
   /* solids */
   PetscInt  model;    /* index of the body's model in the compiled list (src/material/models.h); -1: not a solid */
   PetscReal G;        /* the model's shear modulus scale [Pa] (hourglass stiffness) */
@@ -289,7 +290,6 @@ PETSC_INTERN PetscErrorCode SPHHaloUpdateDerived_Private(SPH);
 PETSC_INTERN PetscErrorCode SPHHaloUpdateGradient_Private(SPH);
 PETSC_INTERN PetscErrorCode SPHNeighboursBuild_Private(SPH);         /* partition/neighbours.cpp */
 PETSC_INTERN PetscErrorCode SPHComputeDerived_Private(SPH);          /* boundary/wall.cpp */
-PETSC_INTERN PetscErrorCode SPHWallNormals_Private(SPH, PetscReal *); /* boundary/wall.cpp: the frictional walls' own normals into the owned state u */
 PETSC_INTERN PetscErrorCode SPHRigidBodySetFromOptions_Private(SPH, SPHBody *, PetscInt); /* boundary/rigid.cpp */
 PETSC_INTERN PetscErrorCode SPHRigidSetFromOptions_Private(SPH, PetscOptionItems *);
 PETSC_INTERN PetscErrorCode SPHRigidSetUp_Private(SPH);
