@@ -1233,7 +1233,10 @@ def test_interface_friction():
     while it slides; at delta = 25 deg > beta it stays (under 0.5 mm) and F_x/F_y = tan(beta); 2
     ranks give the 1-rank slide to 1e-9 m. A tall column of sand (H/L = 4, phi = 45 deg) collapsed along
     a rough back wall (delta = phi, examples/column_rough_wall2d.yaml): at 1.6 s it is at rest (under
-    2 cm/s) and the soil within 2 dp of the wall stands at most 2 dp above the deposit next to it."""
+    2 cm/s) and the soil within 2 dp of the wall stands at most 2 dp above the deposit next to it. A
+    plane tilting at 0.5 rad/s under the block (delta = 20 deg, corrected kernel gradient): the block
+    rides it (under 10 um of slide to 19 deg), slides by 0.1 mm between 20 and 22 deg, and by 1 s
+    within 10% of the exact slide."""
     g, beta, t_end, m, L = 9.81, math.radians(20), 0.3, 20.0, 0.2
     common = ["-sph_dp", "0.01", "-sph_end_time", str(t_end), "-sph_output_interval", "0", "-sph_force_interval", "10", "-sph_monitor", "0"]
     cases = [("smooth", ["-floor_friction_angle", "0"], 0.0, 0.0, 1), ("delta10", [], 10.0, 0.0, 1), ("delta10_2r", [], 10.0, 0.0, 2),
@@ -1269,6 +1272,34 @@ def test_interface_friction():
     print("2 ranks against 1: slides differ by %.2e m" % dev)
     if dev > 1e-9:
         fail("2 ranks give another slide")
+    # a turning body: the plane tilts at 0.5 rad/s (after a 0.05 s ramp) about the block's bottom
+    # centre; with delta = 20 deg the block rides it until the tilt passes delta, then slides by
+    # s'' = g (sin theta - cos theta tan delta). The corrected kernel gradient makes a rigid rotation
+    # strain-free next to the wall.
+    d = fresh("incline_tilt")
+    s = os.path.join(d, "summary.json")
+    w, T, dl = 0.5, 0.05, math.radians(20)
+    run(case("incline_block2d.yaml") + common[:2] + ["-sph_end_time", "1.0", "-sph_output_interval", "0", "-sph_force_interval", "0", "-sph_monitor", "0",
+                                                   "-sph_gravity", "0,-9.81", "-floor_motion", "ramp", "-floor_angular_velocity", str(w), "-floor_motion_ramp_time", str(T),
+                                                   "-floor_rotation_centre", "0.2,0", "-floor_friction_angle", "20", "-sph_gradient_correction", "-sph_output_dir", d, "-sph_summary", s])
+    P = summary(s)["probe"]
+    t, ux, uy = np.array(P["history"]["time"]), np.array(P["history"]["ux"]), np.array(P["history"]["uy"])
+    x0 = np.array(P["x0"][:2]) - np.array([0.2, 0.0])
+    th = np.where(t < T, 0.5 * w * t * t / T, w * (t - T / 2))
+    r = x0[None, :] + np.stack([ux, uy], 1)
+    uf = -(np.cos(th) * r[:, 0] + np.sin(th) * r[:, 1] - x0[0])  # down the plane, in its own frame
+    onset = math.degrees(th[np.argmax(uf > 1e-4)])
+    t0 = dl / w + T / 2
+    tt = np.linspace(t0, t[-1], 4000)
+    a = g * (np.sin(w * (tt - T / 2)) - np.cos(w * (tt - T / 2)) * math.tan(dl))
+    vv = np.concatenate([[0], np.cumsum(0.5 * (a[1:] + a[:-1]) * np.diff(tt))])
+    exact = np.sum(0.5 * (vv[1:] + vv[:-1]) * np.diff(tt))
+    early = np.abs(uf[th < math.radians(19)]).max()
+    print("tilting plane: slide before 19 deg %.1e m, 0.1 mm reached at %.2f deg (delta 20), slide at 1 s %.5f m (exact %.5f m, %+.1f%%)" % (early, onset, uf[-1], exact, 100 * (uf[-1] / exact - 1)))
+    if early > 1e-5 or not 20 <= onset <= 22:
+        fail("the block on the turning plane does not start to slide at the friction angle")
+    if abs(uf[-1] / exact - 1) > 0.10:
+        fail("the block's slide down the turning plane is not within 10% of the exact one")
     # a tall column (a = H/L = 4) collapsing along a rough back wall (delta = phi): the wall holds
     # soil only up to its strength, so nothing stays stuck on it above the deposit, and all is at rest
     d = fresh("column_rough")
