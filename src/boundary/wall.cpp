@@ -30,9 +30,9 @@
    keeps the fluid out).
 
    A wall with interface friction (-<wall>_friction_angle) next to solids takes the free-slip v_eff,
-   which only the artificial viscosity reads: the soil's velocity gradient mirrors each soil
-   particle's own velocity about its own normal, and the tangential traction is Coulomb's law
-   (src/sph/rates.cpp). With the wall's own velocity instead, the viscosity of a block sliding
+   which only the artificial viscosity reads: in the soil's velocity gradient the wall shows its own
+   motion, the soil particle's tangential slip and its own normal velocity, and the tangential
+   traction is Coulomb's law (src/sph/rates.cpp). With the wall's own velocity instead, the viscosity of a block sliding
    over the wall's lattice rose and fell with the lattice's phase under each particle, and pumped a
    zig-zag of the bottom layer.
 */

@@ -372,9 +372,11 @@ static inline void CorrectGradient(const PetscReal G[3][3], PetscReal L[3][3])
    the unit normal out of the wall at i, n_i = -g_i/|g_i|, g_i = sum_w V_w grad_i W_iw (the gradient
    of the wall's kernel sum at i: exact on a plane lattice, the bisector at a corner, and turning
    with a body):
-   - kinematics: in the velocity gradient each such pair sees v_w' = v_i - ((v_i - v_w).n_i) n_i,
-     the wall's normal velocity and i's own tangential one (as continuity, which keeps v_w): the
-     wall resists the normal approach and adds no tangential shearing;
+   - kinematics: in the velocity gradient each such pair sees v_w' = v_w + v_rel - (v_rel.n_i) n_i,
+     v_rel = v_i - v_w(x_i) with v_w(x_i) the wall's velocity at i (a rigid body's V + w x (x_i - c)):
+     the wall's own motion (a turning body's spin, no strain), i's tangential slip, and the wall's
+     normal velocity (as continuity, which keeps v_w): the wall resists the normal approach and
+     adds no tangential shearing;
    - tractions: of the wall pairs' acceleration a_w (stress, artificial viscosity) only the normal
      part a_N = (a_w.n_i) n_i is kept (the wall particles' own normals, from their body's kernel sum,
      were tried for a corner's two faces and dropped: along the sharpened edge of the cutting blade
@@ -522,8 +524,7 @@ struct SolidPass {
   bool walls(PetscInt, Local &L) const
   {
     if constexpr (FRIC) {
-      Fric &f = L.fr;
-      f.ws = 0;
+      Fric &f = L.fr; /* f.ws: zeroed in begin() */
       f.ns = 0;
       for (PetscInt d = 0; d < 3; d++) f.gw[d] = f.aw[d] = f.vw[d] = 0;
       for (PetscInt c = 0; c < 6; c++) f.sg[c] = 0;
@@ -533,7 +534,8 @@ struct SolidPass {
     if (react.out) WallReaction::Start(L.R);
     return FRIC || react.out;
   }
-  /* a pair with a frictional wall: sums for the normal, the mirrored velocity gradient, the contact */
+  /* a pair with a frictional wall: sums for the normal, the wall's share of the velocity gradient,
+     the interface's normal stress (these two for the stress and density rates only), the contact */
   void FrictionPair(const gsph::Pair<DIM> &p, Local &L) const
   {
     const PetscReal *qj = p.rec;
@@ -551,7 +553,7 @@ struct SolidPass {
     }
     f.ws += w;
     f.sw[k] += w;
-    {
+    if (PHASE != SPH_RATES_KICK) {
       const PetscReal r2 = qj[Q_RHO] * qj[Q_RHO] * w; /* the record holds sigma/rho^2 */
       for (PetscInt c = 0; c < 6; c++) f.sg[c] += r2 * qj[lay.sig + c];
     }
@@ -600,13 +602,7 @@ struct SolidPass {
     gn = PetscSqrtReal(gn);
     if (gn > 0)
       for (PetscInt d = 0; d < DIM; d++) n[d] = -f.gw[d] / gn;
-    /* the interface's normal stress at i now, the mean of i's and its wall neighbours' (the interface
-       lies between them: the wall's alone, extrapolated with the weight of the soil above it, is too
-       high by rho g_n dp/2), and i's slip velocity */
-    PetscReal sn = 0, vr[3] = {0, 0, 0}, vrn = 0, vt = 0;
-    for (PetscInt a = 0; a < DIM; a++)
-      for (PetscInt b = 0; b < DIM; b++) sn -= n[a] * (f.sg[vi[a][b]] / f.ws + L.rhoi * L.rhoi * L.qi[lay.sig + vi[a][b]]) * n[b];
-    sn = PetscMax(0.5 * sn, 0.0);
+    PetscReal vr[3] = {0, 0, 0}, vrn = 0;
     /* the wall's velocity at i: a rigid body's field V + w x (x_i - c) (its particles' mean velocity
        belongs to their mean position, below i: a block held by a turning plane crept at w dp/2),
        otherwise its particles' weighted mean */
@@ -631,10 +627,19 @@ struct SolidPass {
       for (PetscInt a = 0; a < DIM; a++)
         for (PetscInt b = 0; b < DIM; b++) L.L[a][b] += f.Mv[a][b] - (vwi[a] + vrn * n[a]) * f.gw[b];
     }
-    for (PetscInt d = 0; d < DIM; d++) vt += (vr[d] - vrn * n[d]) * (vr[d] - vrn * n[d]);
-    vt = PetscSqrtReal(vt);
     const PetscReal st = L.ui[fslot]; /* the friction law's normal stress (state) */
-    if (PHASE != SPH_RATES_KICK) fi[fslot] = finit ? sn : (vt / flen + L.ci / frest) / L.qi[Q_H] * (sn - st);
+    if (PHASE != SPH_RATES_KICK) {
+      /* its rate: the interface's normal stress at i now, the mean of i's and its wall neighbours'
+         (the interface lies between them: the wall's alone, extrapolated with the weight of the soil
+         above it, is too high by rho g_n dp/2), followed over i's slip */
+      PetscReal sn = 0, vt = 0;
+      for (PetscInt a = 0; a < DIM; a++)
+        for (PetscInt b = 0; b < DIM; b++) sn -= n[a] * (f.sg[vi[a][b]] / f.ws + L.rhoi * L.rhoi * L.qi[lay.sig + vi[a][b]]) * n[b];
+      sn = PetscMax(0.5 * sn, 0.0);
+      for (PetscInt d = 0; d < DIM; d++) vt += (vr[d] - vrn * n[d]) * (vr[d] - vrn * n[d]);
+      vt = PetscSqrtReal(vt);
+      fi[fslot] = finit ? sn : (vt / flen + L.ci / frest) / L.qi[Q_H] * (sn - st);
+    }
     if (PHASE == SPH_RATES_DRIFT) return;
     PetscReal an = 0, aN[3] = {0, 0, 0}, ao[3] = {0, 0, 0}, aon = 0, fs[3] = {0, 0, 0}, fm = 0, tand = 0, ca = 0;
     for (PetscInt d = 0; d < DIM; d++) an += f.aw[d] * n[d];
