@@ -28,6 +28,14 @@ class Error(RuntimeError):
     """A GSPH or PETSc error; str(e) is GSPH's one-line message (what gsph prints after 'gsph: error: ')."""
 
 
+# Open MPI's settings of the gsph executables (src/driver/launch.h says why), unless the environment
+# gives them: files opened without the shared-memory shared-file-pointer component, whose semaphore a
+# killed run leaves taken for every later run that opens a file of the same name; and, for an
+# interpreter started without mpiexec (an MPI singleton), no daemon forked in MPI_Init.
+os.environ.setdefault("OMPI_MCA_sharedfp", "^sm")
+if not any(k in os.environ for k in ("OMPI_COMM_WORLD_SIZE", "PMIX_RANK", "PMI_RANK")):
+    os.environ.setdefault("OMPI_MCA_ess_singleton_isolated", "1")
+
 from . import _gsph  # noqa: E402
 
 _gsph._set_error_type(Error)

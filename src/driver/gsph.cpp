@@ -12,6 +12,7 @@
    as it was given (with its spaces).
 */
 #include <gsph.h>
+#include "launch.h"
 #include <cctype>
 #include <climits>
 #include <cstdlib>
@@ -144,6 +145,7 @@ int main(int argc, char **argv)
   argc = (int)args.size();
   args.push_back(NULL);
   argv = args.data();
+  GSPHMPIDefaults();
   ierr = PetscInitialize(&argc, &argv, NULL, help);
   if (ierr) return 1;
   ierr = PetscOptionsGetBool(NULL, NULL, "-gsph_traceback", &traceback, NULL);

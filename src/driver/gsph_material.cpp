@@ -12,6 +12,7 @@
    an option that nothing reads (a misspelling) is one, named with the closest known option.
 */
 #include <gsph.h>
+#include "launch.h"
 #include <gsphmaterial.h>
 
 static const char help[] = "gsph-material: a material point along a strain or stress path, written as CSV.\n"
@@ -53,6 +54,7 @@ static PetscErrorCode Run(void)
 
 int main(int argc, char **argv)
 {
+  GSPHMPIDefaults();
   PetscErrorCode ierr = PetscInitialize(&argc, &argv, NULL, help);
   if (ierr) return 1;
   ierr = PetscPushErrorHandler(SPHErrorHandlerOneLine, NULL);

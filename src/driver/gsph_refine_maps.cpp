@@ -12,6 +12,7 @@
    line naming the option and exit 1; an option that nothing reads is one.
 */
 #include <gsph.h>
+#include "launch.h"
 #include <gsphkernel.h>
 #include <gsphrefine.h>
 #include <petsctime.h>
@@ -111,6 +112,7 @@ static PetscErrorCode Run(void)
 
 int main(int argc, char **argv)
 {
+  GSPHMPIDefaults();
   PetscErrorCode ierr = PetscInitialize(&argc, &argv, NULL, help);
   if (ierr) return 1;
   ierr = PetscPushErrorHandler(SPHErrorHandlerOneLine, NULL);

@@ -8,6 +8,7 @@
 #include <gsph.h>
 #include <gsphgeometry.h>
 #include <cmath>
+#include <cstdlib>
 #include <vector>
 
 static const char help[] = "Embeds GSPH: runs a tiny dam break for a few steps.\n";
@@ -42,6 +43,7 @@ int main(int argc, char **argv)
   MonitorCount   mon = {0, -1, -1};
   PetscBool      report = PETSC_FALSE;
 
+  setenv("OMPI_MCA_sharedfp", "^sm", 0); /* no semaphore a killed run can leave taken (README, Embedding) */
   PetscCall(PetscInitialize(&argc, &argv, NULL, help));
   PetscCall(PetscOptionsInsertString(NULL, kCase));
   PetscCall(PetscOptionsInsertString(NULL, "-sph_end_time 1 -sph_max_steps 20"));

@@ -2,7 +2,6 @@
 environment; by hand: GSPH_BUILD=build /usr/bin/python3 -m pytest tests/python)."""
 import json
 import os
-import subprocess
 import sys
 
 import pytest
@@ -22,6 +21,8 @@ POST = os.path.join(SOURCE, "tools", "gsph-post")
 MPIEXEC = os.environ.get("GSPH_MPIEXEC", "mpiexec")
 PYTHON = "/usr/bin/python3" if os.path.exists("/usr/bin/python3") else sys.executable
 
+sys.path.insert(0, os.path.join(SOURCE, "tests", "regression"))
+import procguard  # noqa: E402  (the time limit and the report of a hung run, shared with the regression tests)
 import gsph  # noqa: E402
 
 gsph.initialize(["pytest"])  # PETSc without pytest's own command line in its options database
@@ -37,7 +38,7 @@ def mpi(n, cmd):
 
 
 def run(cmd, cwd=None, check=True):
-    p = subprocess.run(cmd, cwd=cwd, capture_output=True, text=True, env=dict(os.environ, OMP_NUM_THREADS="1"))
+    p = procguard.run([str(c) for c in cmd], cwd=cwd, env=dict(os.environ, OMP_NUM_THREADS="1"))
     if check and p.returncode != 0:
         raise AssertionError("%s exited with %d\n%s\n%s" % (" ".join(cmd), p.returncode, p.stdout[-3000:], p.stderr[-3000:]))
     return p
@@ -61,3 +62,9 @@ def summary_without_performance(path):
         s = json.load(fp)
     s.pop("performance")
     return s
+
+
+def pytest_terminal_summary(terminalreporter):
+    """Runs that hung and were retried (procguard), listed even when the retry passed."""
+    for line in procguard.HANGS:
+        terminalreporter.write_line(line)

@@ -241,3 +241,23 @@ def test_add_and_remove_particles():
     s.remove_particles([0, 1])
     assert s.n_global == n0 + 1
     s.step()
+
+
+def test_output_beside_a_taken_semaphore(tmp_path):
+    """A Python run writes its files although a killed run left Open MPI's shared-file-pointer
+    semaphore of those file names taken (the package opens files without that component,
+    python/gsph/__init__.py; the same for the driver in regression_crash_safety). In a child
+    interpreter under the time limit, since a hang there would stop this one."""
+    import procguard
+    from conftest import PYTHON
+    from gsph_tests import take_semaphore
+    name = "OMPIO_particles_000001.h5.tmp"
+    assert take_semaphore(name)
+    try:
+        code = ("import gsph; gsph.initialize([\"child\"]); s = gsph.Solver(%r, options=%r); s.setup(); s.solve()"
+                % (example("dambreak2d.yaml"), dict(DAM, sph_end_time=0.06, sph_output_interval=0.03, sph_output_dir=str(tmp_path))))
+        p = procguard.run([PYTHON, "-c", code], timeout=120, retries=0, env=dict(os.environ, OMP_NUM_THREADS="1"))
+        assert p.returncode == 0, p.stderr[-2000:]
+        assert os.path.exists(tmp_path / "h5" / "particles_000001.h5") and os.path.exists(tmp_path / "h5" / "particles_000002.h5")
+    finally:
+        take_semaphore(name, unlink=True)

@@ -19,15 +19,20 @@ import sys
 import numpy as np
 import h5py
 
+import procguard
+
 A = None
 
 
-def run(args, ranks=1, threads=1, check=True, cwd=None):
+def run(args, ranks=1, threads=1, check=True, cwd=None, timeout=None, retries=1):
     cmd = [A.gsph] + args
     if ranks > 1 or A.always_mpi:
         cmd = [A.mpiexec, "--allow-run-as-root", "--oversubscribe", "--bind-to", "none", "-n", str(ranks)] + cmd
     env = dict(os.environ, OMP_NUM_THREADS=str(threads), OMPI_MCA_rmaps_base_oversubscribe="1")
-    p = subprocess.run(cmd, cwd=cwd or A.work, env=env, capture_output=True, text=True)
+    try:
+        p = procguard.run(cmd, cwd=cwd or A.work, env=env, timeout=timeout, retries=retries)
+    except RuntimeError as e:
+        fail(str(e)[6:])
     if check and p.returncode != 0:
         print(" ".join(cmd))
         print(p.stdout[-3000:], p.stderr[-3000:])
@@ -1461,13 +1466,33 @@ def check_output_files(d):
     return bad
 
 
+def take_semaphore(name, unlink=False):
+    """Creates the POSIX named semaphore /name and takes it (value 0, as a process killed while it
+    held it leaves it), True if done; or removes it (unlink)."""
+    import ctypes
+    libc = ctypes.CDLL(None, use_errno=True)  # glibc >= 2.34: sem_* in libc itself
+    if unlink:
+        libc.sem_unlink(("/" + name).encode())
+        return True
+    libc.sem_open.restype = ctypes.c_void_p
+    libc.sem_open.argtypes = [ctypes.c_char_p, ctypes.c_int, ctypes.c_uint, ctypes.c_uint]
+    sem = libc.sem_open(("/" + name).encode(), os.O_CREAT, 0o644, 1)
+    if not sem:
+        return False
+    libc.sem_trywait(ctypes.c_void_p(sem))  # taken (already taken if a killed run left it so)
+    libc.sem_close(ctypes.c_void_p(sem))
+    return True
+
+
 def test_crash_safety():
     """Runs killed with SIGKILL at random moments (fixed seed), at 1 and 2 ranks, while they write
     output every few steps and checkpoints: after every kill each file a reader can see parses and
     every file an index names exists (check_output_files); the run restarted in the same directory
     from its newest checkpoint (or from the start if it had none) ends bit for bit where an
     uninterrupted run ends, and leaves no temporary file behind (the stale ones of the killed run
-    are removed)."""
+    are removed). First, what a kill inside Open MPI's MPI_File_open leaves behind, the semaphore
+    of its shared file pointer named after the file and taken, does not stop a later run at 1 or 2
+    ranks that writes files of those names."""
     import random
     import signal
     import time
@@ -1475,6 +1500,21 @@ def test_crash_safety():
     nsteps = 100
     common = ["-sph_dp", "0.0146", "-sph_max_steps", str(nsteps), "-sph_end_time", "1", "-sph_output_interval", "0.002",
               "-sph_checkpoint_interval", "15", "-sph_monitor", "0"]
+    # What a kill inside Open MPI's MPI_File_open leaves: the shared-file-pointer semaphore named
+    # after the file, taken (src/driver/launch.h). A later run writing files of those names must not wait on it.
+    names = ["OMPIO_particles_000003.h5.tmp", "OMPIO_checkpoint_00000004.h5.tmp"]
+    planted = [n for n in names if take_semaphore(n)]
+    try:
+        for ranks in (1, 2):
+            d = fresh("crash_semaphore%d" % ranks)
+            run(case("dambreak2d.yaml") + ["-sph_dp", "0.0146", "-sph_max_steps", "5", "-sph_output_interval", "1e-9", "-sph_checkpoint_interval", "4",
+                                           "-sph_output_format", "hdf5", "-sph_monitor", "0", "-sph_output_dir", d], ranks=ranks, timeout=120, retries=0)
+            if not (os.path.exists(os.path.join(d, "h5", "particles_000003.h5")) and os.path.exists(os.path.join(d, "checkpoint_00000004.h5"))):
+                fail("%d rank(s): the run beside the taken semaphores did not write its files" % ranks)
+        print("semaphores %s taken, as a run killed in MPI_File_open leaves them: runs at 1 and 2 ranks write those files" % ", ".join(planted))
+    finally:
+        for n in planted:
+            take_semaphore(n, unlink=True)
     kills = 0
     for ranks, nkill in ((1, 10), (2, 5)):
         ref = fresh("crash_ref%d" % ranks)
@@ -1497,7 +1537,8 @@ def test_crash_safety():
             if killed:
                 os.killpg(p.pid, signal.SIGKILL)
                 kills += 1
-            p.wait()
+            if not procguard.wait(p, cmd, timeout=120):
+                fail("%d rank(s), kill %d: the run did not end after SIGKILL" % (ranks, k))
             tmp = [f for _, _, fs in os.walk(d) for f in fs if f.endswith(".tmp")]
             bad = check_output_files(d)
             if bad:
@@ -1885,13 +1926,14 @@ def main():
     ap.add_argument("--always-mpi", action="store_true")
     ap.add_argument("test")
     A = ap.parse_args()
+    sys.stdout.reconfigure(line_buffering=True)  # what the test printed so far is in CTest's log even if it is killed
     os.makedirs(A.work, exist_ok=True)
     fn = globals().get("test_" + A.test)
     if not fn:
         fail("unknown test %s" % A.test)
     print(fn.__doc__.strip())
     fn()
-    print("PASS: %s" % A.test)
+    print("PASS: %s%s" % (A.test, procguard.summary()))
 
 
 if __name__ == "__main__":
