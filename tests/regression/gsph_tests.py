@@ -1230,6 +1230,41 @@ def test_footing():
         fail("2 ranks give another pressure history")
 
 
+def mckyes_n_gamma(alpha, delta, phi):
+    """McKyes's (1985) planar-wedge N_gamma of the fundamental earth-moving equation (c = 0, no
+    surcharge) and the failure plane's angle beta from the horizontal: the minimum over beta of
+    (cot alpha + cot beta) / (2 [cos(alpha + delta) + sin(alpha + delta) cot(beta + phi)])."""
+    beta = np.radians(np.arange(0.5, 90 - math.degrees(phi), 0.01))
+    n = (1 / math.tan(alpha) + 1 / np.tan(beta)) / (2 * (math.cos(alpha + delta) + math.sin(alpha + delta) / np.tan(beta + phi)))
+    i = int(np.argmin(n))
+    return float(n[i]), float(math.degrees(beta[i]))
+
+
+def test_cutting_blade():
+    """The cutting blade (examples/blade2d.yaml: rake alpha = 60 deg, depth d = 0.1 m, sand phi = 30
+    deg) with a rough interface (delta = phi) at d/dp = 12: the mean horizontal force over the first
+    failure (travel 0.5 to 2.5 cm) within 25% of McKyes's P sin(alpha + delta), P = gamma d^2 N_gamma,
+    and the vertical force, which is zero there (alpha + delta = 90 deg), under 25% of P."""
+    alpha, phi, d, gam = math.radians(60), math.radians(30), 0.1, 2000 * 9.81
+    ng, beta = mckyes_n_gamma(alpha, phi, phi)
+    P = gam * d * d * ng
+    H, V = P * math.sin(alpha + phi), P * math.cos(alpha + phi)
+    out = fresh("blade")
+    s = os.path.join(out, "summary.json")
+    run(case("blade2d.yaml") + ["-sph_dp", str(d / 12), "-sph_end_time", "0.3", "-blade_friction_angle", "30", "-sph_output_interval", "0",
+                                "-sph_force_interval", "0", "-sph_monitor", "0", "-sph_output_dir", out, "-sph_summary", s], threads=2)
+    t, fx, fy = body_history(summary(s), "blade")
+    travel = 0.1 * np.where(t < 0.1, 0.5 * t * t / 0.1, t - 0.05)
+    w = (travel >= 0.005) & (travel <= 0.025)
+    h, v = -fx[w].mean(), -fy[w].mean()
+    print("McKyes (rough, delta = phi): N_gamma %.3f at beta = %.1f deg, P %.0f N/m, H %.0f N/m, V %.0f N/m" % (ng, beta, P, H, V))
+    print("d/dp = 12, travel 0.5-2.5 cm (%d samples): H %.0f N/m (%+.1f%%), V %.0f N/m (%.0f%% of P)" % (w.sum(), h, 100 * (h / H - 1), v, 100 * abs(v - V) / P))
+    if abs(ng - 1.943) > 0.002:
+        fail("McKyes's N_gamma of the rough blade is not 1.943")
+    if w.sum() < 50 or abs(h / H - 1) > 0.25 or abs(v - V) > 0.25 * P:
+        fail("the rough blade's force is not within 25% of the earth-moving equation's")
+
+
 def test_interface_friction():
     """Coulomb friction between a solid and a wall (examples/incline_block2d.yaml at dp = 1 cm, beta =
     20 deg): the elastic block slides by a t^2/2 with a = g (sin beta - cos beta tan delta) within 3%
