@@ -9,10 +9,12 @@
 */
 #include <gtest/gtest.h>
 #include <petscsys.h>
+#include "../../src/driver/launch.h"
 
 int main(int argc, char **argv)
 {
   ::testing::InitGoogleTest(&argc, argv);
+  GSPHMPIDefaults(); /* as the executables: no MPI-IO semaphore a killed run can leave taken */
   if (PetscInitialize(&argc, &argv, NULL, NULL)) return 1;
   PetscMPIInt rank;
   MPI_Comm_rank(PETSC_COMM_WORLD, &rank);
