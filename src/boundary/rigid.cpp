@@ -336,6 +336,21 @@ PetscErrorCode SPHRigidBodySetFromOptions_Private(SPH sph, SPHBody *b, PetscInt 
   PetscFunctionReturn(0);
 }
 
+/* Whether wall body b can turn: an angular velocity, one in its motion table, or free motion with
+   the rotation not held. */
+PetscBool SPHRigidTurns_Private(SPH sph, PetscInt b)
+{
+  if (!sph->rigid || b >= (PetscInt)sph->rigid->body.size()) return PETSC_FALSE;
+  const SPHRigidBody_Private &m = sph->rigid->body[b];
+  if (m.type == SPH_MOTION_FREE) return m.fixdof[3] ? PETSC_FALSE : PETSC_TRUE;
+  if (m.type == SPH_MOTION_TABLE) {
+    for (size_t r = 0; m.ncol > 0 && r + (size_t)m.ncol <= m.table.size(); r += (size_t)m.ncol)
+      if (m.table[r + (size_t)m.ncol - 1] != 0) return PETSC_TRUE;
+    return PETSC_FALSE;
+  }
+  return m.omega != 0 ? PETSC_TRUE : PETSC_FALSE;
+}
+
 PetscErrorCode SPHRigidSetFromOptions_Private(SPH sph, PetscOptionItems *PetscOptionsObject)
 {
   SPHRigid_Private *rg = Rigid(sph);

@@ -121,6 +121,7 @@ PetscErrorCode SPHCreate(MPI_Comm comm, SPH *out)
   PetscCall(PetscStrcpy(sph->output_dir, "output"));
   sph->friction_length = 2.0;
   sph->friction_rest   = 100.0;
+  sph->gradient_correction_auto = -1;
   *out = sph;
   PetscFunctionReturn(0);
 }
@@ -360,7 +361,7 @@ static PetscErrorCode SPHSetFromOptions_Read(SPH sph)
   PetscCheck(sph->friction_rest > 0 && sph->friction_rest <= 1e6, comm, PETSC_ERR_ARG_OUTOFRANGE, "-sph_friction_rest_time %g is outside (0, 1e6] (acoustic times h/c)", (double)sph->friction_rest);
   PetscCall(PetscOptionsReal("-sph_hourglass", "Solids: hourglass stiffness xi, each solid pair resists the part of its relative displacement that the displacement gradient does not predict with xi (G_i + G_j) (0: off; elastic beams: 0.01 in plane strain, 0.005 in 3D, the values that converge in doc/validation.md section 6) [-]", "None", sph->hourglass, &sph->hourglass, NULL));
   PetscCheck(sph->hourglass >= 0 && sph->hourglass <= 10, comm, PETSC_ERR_ARG_OUTOFRANGE, "-sph_hourglass %g is outside [0, 10]", (double)sph->hourglass);
-  PetscCall(PetscOptionsBool("-sph_gradient_correction", "Solids: velocity gradient with the corrected kernel gradient G^-1 grad W (exact for linear fields, also at free surfaces)", "None", sph->gradient_correction, &sph->gradient_correction, NULL));
+  PetscCall(PetscOptionsBool("-sph_gradient_correction", "Solids: velocity gradient with the corrected kernel gradient G^-1 grad W (exact for linear fields, also at free surfaces; on by itself when a wall with a friction angle turns, unless given)", "None", sph->gradient_correction, &sph->gradient_correction, &sph->gradient_correction_set));
   PetscCall(PetscOptionsReal("-sph_cfl", "Courant number: dt <= cfl h/(c + |v|) [-], in (0, 1]", "None", sph->cfl, &sph->cfl, NULL));
   PetscCheck(sph->cfl > 0 && sph->cfl <= 1, comm, PETSC_ERR_ARG_OUTOFRANGE, "-sph_cfl %g is outside (0, 1]", (double)sph->cfl);
   PetscCall(PetscOptionsReal("-sph_cfl_force", "Force condition: dt <= cfl_force sqrt(h/|a|) [-], in (0, 1]", "None", sph->cfl_force, &sph->cfl_force, NULL));
@@ -521,6 +522,17 @@ PetscErrorCode SPHSetUp(SPH sph)
   sph->friction = 0;
   for (PetscInt b = 0; b < sph->nbodies; b++)
     if (sph->has_solid && sph->bodies[b].kind == SPH_BODY_WALL && sph->bodies[b].p.tan_delta >= 0) sph->friction = 1;
+  /* A frictional wall that turns needs the corrected kernel gradient: the plain SPH velocity
+     gradient of a rigid rotation is not free of strain next to a wall (its kernel sums are not
+     isotropic there), and the spurious stress raises the friction limit (a block on a plane
+     turning at 0.5 rad/s with delta = 20 deg was held up to 28 deg; doc/validation.md section 13). */
+  sph->gradient_correction_auto = -1;
+  for (PetscInt b = 0; b < sph->nbodies && sph->friction && !sph->gradient_correction_set && !sph->gradient_correction; b++)
+    if (sph->bodies[b].kind == SPH_BODY_WALL && sph->bodies[b].p.tan_delta >= 0 && SPHRigidTurns_Private(sph, b)) {
+      sph->gradient_correction      = PETSC_TRUE;
+      sph->gradient_correction_auto = b;
+      PetscCall(PetscInfo(sph, "-sph_gradient_correction on: the frictional wall %s turns\n", sph->bodies[b].name));
+    }
   PetscCall(SPHMaterialSetUpLayout_Private(sph));
   if (sph->friction) { /* the interface normal stress of the friction law: one more history slot, after every model's */
     sph->friction_slot = SPH_HOFF(sph->dim) + sph->nhist;
@@ -612,7 +624,8 @@ PetscErrorCode SPHView(SPH sph, PetscViewer viewer)
       if (bd->refine.criterion != SPH_REFINE_NONE) PetscCall(PetscViewerASCIIPrintf(viewer, ", refined by %s > %g up to level %" PetscInt_FMT, SPHRefineCriteria[bd->refine.criterion], (double)bd->refine.threshold, bd->refine.max_level));
       PetscCall(PetscViewerASCIIPrintf(viewer, "\n"));
     }
-    else if (bd->p.tan_delta >= 0) PetscCall(PetscViewerASCIIPrintf(viewer, ", interface friction delta %g deg, adhesion %g Pa, %" PetscInt_FMT " layers\n", (double)(PetscAtanReal(bd->p.tan_delta) * 180.0 / PETSC_PI), (double)bd->p.adhesion, bd->layers));
+    else if (bd->p.tan_delta >= 0) PetscCall(PetscViewerASCIIPrintf(viewer, ", interface friction delta %g deg, adhesion %g Pa, %" PetscInt_FMT " layers%s\n", (double)(PetscAtanReal(bd->p.tan_delta) * 180.0 / PETSC_PI), (double)bd->p.adhesion, bd->layers,
+                                                                  sph->gradient_correction_auto == b ? "; it turns: corrected kernel gradient on (-sph_gradient_correction)" : ""));
     else PetscCall(PetscViewerASCIIPrintf(viewer, ", %s, %" PetscInt_FMT " layers\n", SPHWallSlips[bd->p.slip], bd->layers));
     PetscCall(PetscViewerASCIIUseTabs(viewer, PETSC_TRUE));
   }

@@ -153,6 +153,8 @@ struct _p_SPH {
   PetscReal av_alpha, av_beta;
   PetscBool av_expansion;     /* solids: the linear AV term acts on separating pairs too */
   PetscBool gradient_correction; /* solids: corrected kernel gradient in the velocity gradient */
+  PetscBool gradient_correction_set; /* given by -sph_gradient_correction (else on by itself next to a turning frictional wall) */
+  PetscInt  gradient_correction_auto; /* -1, or the frictional wall that turned it on */
   PetscReal art_eps, art_n;   /* solids: artificial stress epsilon (0: off) and exponent n */
   PetscReal hourglass;        /* solids: hourglass (zero-energy mode) stiffness xi (0: off) */
   PetscReal delta;            /* delta-SPH density diffusion coefficient (0: off) */
@@ -294,6 +296,7 @@ PETSC_INTERN PetscErrorCode SPHRigidBodySetFromOptions_Private(SPH, SPHBody *, P
 PETSC_INTERN PetscErrorCode SPHRigidSetFromOptions_Private(SPH, PetscOptionItems *);
 PETSC_INTERN PetscErrorCode SPHRigidSetUp_Private(SPH);
 PETSC_INTERN PetscBool      SPHRigidAny_Private(SPH);
+PETSC_INTERN PetscBool      SPHRigidTurns_Private(SPH, PetscInt);
 PETSC_INTERN PetscErrorCode SPHRigidPlace_Private(SPH, PetscReal *, PetscReal, PetscReal);
 /* One owned particle's reaction on one wall body (a run of its wall pairs with that body): the force
    F(3) and the moment M(3) about the body's reference point; appended by the kick's pass, one list

@@ -1314,14 +1314,16 @@ def test_interface_friction():
         fail("2 ranks give another slide")
     # a turning body: the plane tilts at 0.5 rad/s (after a 0.05 s ramp) about the block's bottom
     # centre; with delta = 20 deg the block rides it until the tilt passes delta, then slides by
-    # s'' = g (sin theta - cos theta tan delta). The corrected kernel gradient makes a rigid rotation
-    # strain-free next to the wall.
+    # s'' = g (sin theta - cos theta tan delta). The corrected kernel gradient, which makes a rigid
+    # rotation strain-free next to the wall, is turned on by itself for a turning frictional wall.
     d = fresh("incline_tilt")
     s = os.path.join(d, "summary.json")
     w, T, dl = 0.5, 0.05, math.radians(20)
-    run(case("incline_block2d.yaml") + common[:2] + ["-sph_end_time", "1.0", "-sph_output_interval", "0", "-sph_force_interval", "0", "-sph_monitor", "0",
-                                                   "-sph_gravity", "0,-9.81", "-floor_motion", "ramp", "-floor_angular_velocity", str(w), "-floor_motion_ramp_time", str(T),
-                                                   "-floor_rotation_centre", "0.2,0", "-floor_friction_angle", "20", "-sph_gradient_correction", "-sph_output_dir", d, "-sph_summary", s])
+    p = run(case("incline_block2d.yaml") + common[:2] + ["-sph_end_time", "1.0", "-sph_output_interval", "0", "-sph_force_interval", "0", "-sph_monitor", "0",
+                                                       "-sph_gravity", "0,-9.81", "-floor_motion", "ramp", "-floor_angular_velocity", str(w), "-floor_motion_ramp_time", str(T),
+                                                       "-floor_rotation_centre", "0.2,0", "-floor_friction_angle", "20", "-sph_view", "-sph_output_dir", d, "-sph_summary", s])
+    if "it turns: corrected kernel gradient on" not in p.stdout:
+        fail("the corrected kernel gradient is not turned on for the turning frictional plane")
     P = summary(s)["probe"]
     t, ux, uy = np.array(P["history"]["time"]), np.array(P["history"]["ux"]), np.array(P["history"]["uy"])
     x0 = np.array(P["x0"][:2]) - np.array([0.2, 0.0])
