@@ -769,7 +769,7 @@ static gsph::SweepResult RatesPhase(SPH sph, const Kernel K, PetscReal t, PetscR
     PackNeighbourData(sph, lay);
     auto sweep = [&](auto fric) { /* interface friction: a loop of its own, so that the cases without it keep theirs */
       SolidPass<Kernel, DIM, PHASE, decltype(fric)::value> pass{sph->Q.data(), sph->X.data(), sph->B.data(), sph->bparams, F, sph->bs, lay, sph->av_alpha, sph->av_beta, damp, {sph->gravity[0], sph->gravity[1], sph->gravity[2]},
-                                                               lay.has_art ? sph->art_eps : 0.0, sph->art_n, lay.has_grad ? sph->hourglass : 0.0, sph->gradient_correction, sph->av_expansion, K, {Rw, cref, sph->nbr_woff.data()}, sph->friction_slot, sph->friction_length, sph->friction_rest, sph->friction_init};
+                                                               lay.has_art ? sph->art_eps : 0.0, sph->art_n, lay.has_grad ? sph->hourglass : 0.0, (sph->gradient_correction || sph->gradient_correction_auto >= 0) ? PETSC_TRUE : PETSC_FALSE, sph->av_expansion, K, {Rw, cref, sph->nbr_woff.data()}, sph->friction_slot, sph->friction_length, sph->friction_rest, sph->friction_init};
       return gsph::Traverse<DIM>(sph, SolidSource{sph->Q.data(), lay.stride}, K, pass);
     };
     return sph->friction ? sweep(std::true_type{}) : sweep(std::false_type{});

@@ -526,10 +526,9 @@ PetscErrorCode SPHSetUp(SPH sph)
      gradient of a rigid rotation is not free of strain next to a wall (its kernel sums are not
      isotropic there), and the spurious stress raises the friction limit (a block on a plane
      turning at 0.5 rad/s with delta = 20 deg was held up to 28 deg; doc/validation.md section 13). */
-  sph->gradient_correction_auto = -1;
-  for (PetscInt b = 0; b < sph->nbodies && sph->friction && !sph->gradient_correction_set && !sph->gradient_correction; b++)
+  sph->gradient_correction_auto = -1; /* the option itself is left as given */
+  for (PetscInt b = 0; b < sph->nbodies && sph->friction && !sph->gradient_correction_set && sph->gradient_correction_auto < 0; b++)
     if (sph->bodies[b].kind == SPH_BODY_WALL && sph->bodies[b].p.tan_delta >= 0 && SPHRigidTurns_Private(sph, b)) {
-      sph->gradient_correction      = PETSC_TRUE;
       sph->gradient_correction_auto = b;
       PetscCall(PetscInfo(sph, "-sph_gradient_correction on: the frictional wall %s turns\n", sph->bodies[b].name));
     }

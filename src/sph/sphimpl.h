@@ -154,7 +154,7 @@ struct _p_SPH {
   PetscBool av_expansion;     /* solids: the linear AV term acts on separating pairs too */
   PetscBool gradient_correction; /* solids: corrected kernel gradient in the velocity gradient */
   PetscBool gradient_correction_set; /* given by -sph_gradient_correction (else on by itself next to a turning frictional wall) */
-  PetscInt  gradient_correction_auto; /* -1, or the frictional wall that turned it on */
+  PetscInt  gradient_correction_auto; /* -1, or the frictional wall that turns the correction on (the rates use it as well as the option) */
   PetscReal art_eps, art_n;   /* solids: artificial stress epsilon (0: off) and exponent n */
   PetscReal hourglass;        /* solids: hourglass (zero-energy mode) stiffness xi (0: off) */
   PetscReal delta;            /* delta-SPH density diffusion coefficient (0: off) */

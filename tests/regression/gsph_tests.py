@@ -32,7 +32,7 @@ def run(args, ranks=1, threads=1, check=True, cwd=None, timeout=None, retries=1)
     try:
         p = procguard.run(cmd, cwd=cwd or A.work, env=env, timeout=timeout, retries=retries)
     except RuntimeError as e:
-        fail(str(e)[6:])
+        fail(str(e))
     if check and p.returncode != 0:
         print(" ".join(cmd))
         print(p.stdout[-3000:], p.stderr[-3000:])
@@ -1542,6 +1542,8 @@ def test_crash_safety():
     names = ["OMPIO_particles_000003.h5.tmp", "OMPIO_checkpoint_00000004.h5.tmp"]
     planted = [n for n in names if take_semaphore(n)]
     try:
+        if planted != names:
+            fail("cannot create the semaphores %s in /dev/shm" % ", ".join(sorted(set(names) - set(planted))))
         for ranks in (1, 2):
             d = fresh("crash_semaphore%d" % ranks)
             run(case("dambreak2d.yaml") + ["-sph_dp", "0.0146", "-sph_max_steps", "5", "-sph_output_interval", "1e-9", "-sph_checkpoint_interval", "4",

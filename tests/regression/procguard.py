@@ -158,7 +158,7 @@ def run(cmd, timeout=None, retries=1, **kw):
             except subprocess.TimeoutExpired:
                 pass
             _hung(cmd, timeout, report)
-    raise RuntimeError("FAIL: hung %d times (over %.0f s each): %s" % (retries + 1, timeout, " ".join(str(c) for c in cmd)))
+    raise RuntimeError("hung %d times (over %.0f s each): %s" % (retries + 1, timeout, " ".join(str(c) for c in cmd)))
 
 
 def summary():
