@@ -22,7 +22,7 @@ if(GSPH_SANITIZE)
 else()
   set(GSPH_REGRESSION_TESTS dambreak2d hydrostatic collapse2d collapse2d_mohrcoulomb soil_collapse2d soil_at_rest shapes soil_collapse_2d3d elastic_beam3d elastic_beam2d
       oscillating_plate oscillating_plate3d vertical_cut cohesive_collapse periodic infinite_slope slope_fos slope3d
-      refine body_force rigid_motion floating_box footing passive_pressure interface_friction cutting_blade parallel_equivalence restart crash_safety output viewers malloc_dump bad_input arguments examples ts_types default_case help)
+      refine body_force rigid_motion floating_box footing passive_pressure interface_friction cutting_blade cutting_blade3d parallel_equivalence restart crash_safety output viewers malloc_dump bad_input arguments examples ts_types default_case help)
 endif()
 foreach(t ${GSPH_REGRESSION_TESTS})
   add_test(NAME regression_${t} COMMAND ${GSPH_PYTHON} ${PROJECT_SOURCE_DIR}/tests/regression/gsph_tests.py ${GSPH_TEST_ARGS} ${t})
