@@ -1198,6 +1198,12 @@ def body_history(S, name):
     return np.array(h["time"]), np.array(h["fx"]), np.array(h["fy"])
 
 
+def ramp_travel(t, v, ramp):
+    """The distance (or angle) moved by t by a body whose speed ramps linearly from 0 to v over
+    ramp seconds, then stays (-<wall>_motion ramp)."""
+    return v * np.where(t < ramp, 0.5 * t * t / ramp, t - 0.5 * ramp)
+
+
 def test_footing():
     """A rough rigid strip footing (examples/footing2d.yaml at B = 10 dp) pushed into undrained clay:
     the mean bearing pressure F_y/B between 5% and 10% of B of settlement within 10% of Prandtl's
@@ -1213,7 +1219,7 @@ def test_footing():
                                       "-sph_output_interval", "0", "-sph_force_interval", "0", "-sph_monitor", "0"], ranks=ranks)
         S = summary(s)
         t, fx, fy = body_history(S, "footing")
-        settle = v * np.where(t < ramp, 0.5 * t * t / ramp, t - 0.5 * ramp)
+        settle = ramp_travel(t, v, ramp)
         q = fy / B
         w = (settle >= 0.05 * B) & (settle <= 0.10 * B)
         qm = q[w].mean()
@@ -1246,7 +1252,7 @@ def test_cutting_blade():
     run(case("blade2d.yaml") + ["-sph_dp", str(d / 12), "-sph_end_time", "0.3", "-blade_friction_angle", "30", "-sph_output_interval", "0",
                                 "-sph_force_interval", "0", "-sph_monitor", "0", "-sph_output_dir", out, "-sph_summary", s], threads=2)
     t, fx, fy = body_history(summary(s), "blade")
-    travel = 0.1 * np.where(t < 0.1, 0.5 * t * t / 0.1, t - 0.05)
+    travel = ramp_travel(t, 0.1, 0.1)
     w = (travel >= 0.005) & (travel <= 0.025)
     h, v = -fx[w].mean(), -fy[w].mean()
     print("McKyes (rough, delta = phi): N_gamma %.3f at beta = %.1f deg, P %.0f N/m, H %.0f N/m, V %.0f N/m" % (ng, beta, P, H, V))
@@ -1286,11 +1292,11 @@ def test_cutting_blade3d():
         S = summary(s)
         h = S["bodies"]["blade"]["history"]
         t = np.array(h["time"])
-        travel = 0.1 * np.where(t < 0.1, 0.5 * t * t / 0.1, t - 0.05)
+        travel = ramp_travel(t, 0.1, 0.1)
         win = (travel >= 0.005) & (travel <= 0.02)
-        got[name] = (win.sum(), S["particles"]) + tuple(-np.array(h[k])[win].mean() for k in ("fx", "fy", "fz" if S["dim"] == 3 else "fy"))
-    n3, p3, h3, lat, v3 = got["blade3d"]
-    n2, p2, h2 = got["blade2d"][:3]
+        got[name] = (win.sum(), S["particles"], {k: -np.array(h[k])[win].mean() for k in ("fx", "fy", "fz") if k in h})
+    (n3, p3, f3), (n2, p2, f2) = got["blade3d"], got["blade2d"]
+    h3, lat, v3, h2 = f3["fx"], f3["fy"], f3["fz"], f2["fx"]
     share = h3 / (h2 * w)
     print("d/dp = 6, travel 0.5-2 cm: 3D (%d particles) H %.1f N (%+.0f%% against McKyes and Ali), lateral %.2f N, V %.1f N (%.0f%% of P); 2D (%d particles) %.1f N/m; the narrow blade carries %.3f times its width's share"
           % (p3, h3, 100 * (h3 / P - 1), -lat, v3, 100 * abs(v3) / P, p2, h2, share))
@@ -1360,7 +1366,7 @@ def test_interface_friction():
     P = summary(s)["probe"]
     t, ux, uy = np.array(P["history"]["time"]), np.array(P["history"]["ux"]), np.array(P["history"]["uy"])
     x0 = np.array(P["x0"][:2]) - np.array([0.2, 0.0])
-    th = np.where(t < T, 0.5 * w * t * t / T, w * (t - T / 2))
+    th = ramp_travel(t, w, T)
     r = x0[None, :] + np.stack([ux, uy], 1)
     uf = -(np.cos(th) * r[:, 0] + np.sin(th) * r[:, 1] - x0[0])  # down the plane, in its own frame
     onset = math.degrees(th[np.argmax(uf > 1e-4)])
@@ -1403,7 +1409,7 @@ def test_passive_pressure():
     10 deg, Mohr-Coulomb sand): the horizontal thrust within 15% of Terzaghi's log-spiral K_p cos(delta)
     gamma H^2/2 throughout, with the friction mobilised (F_y/F_x = tan delta within 10%)."""
     gam, H, phi = 2000 * 9.81, 0.5, math.radians(30)
-    kp, k0 = (1 + math.sin(phi)) / (1 - math.sin(phi)), 1 - math.sin(phi)
+    kp, k0 = earth_pressure.rankine_kp(phi), 1 - math.sin(phi)
     common = ["-sph_dp", "0.05", "-sph_output_interval", "0", "-sph_force_interval", "0", "-sph_monitor", "0"]
     d = fresh("atrest")
     s = os.path.join(d, "summary.json")
@@ -1418,7 +1424,7 @@ def test_passive_pressure():
     s = os.path.join(d, "summary.json")
     run(case("passive_wall2d.yaml") + common + ["-sph_output_dir", d, "-sph_summary", s])
     t, fx, _ = body_history(summary(s), "wall")
-    disp = 0.01 * np.where(t < 0.1, 0.5 * t * t / 0.1, t - 0.05)
+    disp = ramp_travel(t, 0.01, 0.1)
     pp = 0.5 * kp * gam * H * H
     w = (disp >= 0.01 * H) & (disp <= 0.06 * H)
     r = -fx[w] / pp
@@ -1438,7 +1444,7 @@ def test_passive_pressure():
     s = os.path.join(d, "summary.json")
     run(case("passive_wall2d.yaml") + common + ["-wall_friction_angle", "10", "-sand_material", "mohrcoulomb", "-sph_output_dir", d, "-sph_summary", s])
     t, fx, fy = body_history(summary(s), "wall")
-    disp = 0.01 * np.where(t < 0.1, 0.5 * t * t / 0.1, t - 0.05)
+    disp = ramp_travel(t, 0.01, 0.1)
     w = (disp >= 0.01 * H) & (disp <= 0.06 * H)
     r = -fx[w] / (0.5 * kls * math.cos(delta) * gam * H * H)
     mob = fy[w].mean() / -fx[w].mean()
