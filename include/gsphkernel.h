@@ -40,23 +40,35 @@ namespace gsph {
 
 static inline PetscReal ipow(PetscReal x, PetscInt d) { return d == 2 ? x * x : (d == 3 ? x * x * x : x); }
 
-/* Cubic B-spline M4, support 2h. sigma = 2/3, 10/(7 pi), 1/pi for d = 1, 2, 3. */
+/* Cubic B-spline M4, support 2h. sigma = 2/3, 10/(7 pi), 1/pi for d = 1, 2, 3.
+   Each kernel splits W and F into a scale that depends on h alone (WScale, FScale) and the shape
+   (WScaled, FScaled): a pair loop whose particles mostly share one h computes the scale once per
+   particle instead of once per pair (a division less per pair), with the same bits as W and F.
+   D: the dimension where the caller knows it at compile time (0: dim). */
 struct CubicSpline {
   PetscReal sigma;
   PetscInt  dim;
   static constexpr PetscReal kappa = 2.0;
-  inline PetscReal W(PetscReal r, PetscReal h) const {
-    const PetscReal q = r / h, s = sigma / ipow(h, dim);
+  template <int D = 0>
+  inline PetscReal WScale(PetscReal h) const { return sigma / ipow(h, D ? D : dim); }
+  template <int D = 0>
+  inline PetscReal FScale(PetscReal h) const { return sigma / (ipow(h, D ? D : dim) * h * h); }
+  static inline PetscReal WScaled(PetscReal r, PetscReal h, PetscReal s) {
+    const PetscReal q = r / h;
     if (q < 1.0) return s * (1.0 - 1.5 * q * q + 0.75 * q * q * q);
     if (q < 2.0) { const PetscReal t = 2.0 - q; return s * 0.25 * t * t * t; }
     return 0.0;
   }
-  inline PetscReal F(PetscReal r, PetscReal h) const {
-    const PetscReal q = r / h, s = sigma / (ipow(h, dim) * h * h);
+  static inline PetscReal FScaled(PetscReal r, PetscReal h, PetscReal s) {
+    const PetscReal q = r / h;
     if (q < 1.0) return s * (-3.0 + 2.25 * q);
     if (q < 2.0) { const PetscReal t = 2.0 - q; return -s * 0.75 * t * t / q; }
     return 0.0;
   }
+  template <int D = 0>
+  inline PetscReal W(PetscReal r, PetscReal h) const { return WScaled(r, h, WScale<D>(h)); }
+  template <int D = 0>
+  inline PetscReal F(PetscReal r, PetscReal h) const { return FScaled(r, h, FScale<D>(h)); }
 };
 
 /* Wendland C2, support 2h: W = sigma/h^d (1 - q/2)^4 (2q + 1); sigma = 7/(4 pi) (2D), 21/(16 pi) (3D). */
@@ -64,18 +76,26 @@ struct WendlandC2 {
   PetscReal sigma;
   PetscInt  dim;
   static constexpr PetscReal kappa = 2.0;
-  inline PetscReal W(PetscReal r, PetscReal h) const {
+  template <int D = 0>
+  inline PetscReal WScale(PetscReal h) const { return sigma / ipow(h, D ? D : dim); }
+  template <int D = 0>
+  inline PetscReal FScale(PetscReal h) const { return -5.0 * sigma / (ipow(h, D ? D : dim) * h * h); }
+  static inline PetscReal WScaled(PetscReal r, PetscReal h, PetscReal s) {
     const PetscReal q = r / h;
     if (q >= 2.0) return 0.0;
     const PetscReal t = 1.0 - 0.5 * q, t2 = t * t;
-    return sigma / ipow(h, dim) * t2 * t2 * (2.0 * q + 1.0);
+    return s * t2 * t2 * (2.0 * q + 1.0);
   }
-  inline PetscReal F(PetscReal r, PetscReal h) const {
+  static inline PetscReal FScaled(PetscReal r, PetscReal h, PetscReal s) {
     const PetscReal q = r / h;
     if (q >= 2.0) return 0.0;
     const PetscReal t = 1.0 - 0.5 * q;
-    return -5.0 * sigma / (ipow(h, dim) * h * h) * t * t * t;
+    return s * t * t * t;
   }
+  template <int D = 0>
+  inline PetscReal W(PetscReal r, PetscReal h) const { return WScaled(r, h, WScale<D>(h)); }
+  template <int D = 0>
+  inline PetscReal F(PetscReal r, PetscReal h) const { return FScaled(r, h, FScale<D>(h)); }
 };
 
 } // namespace gsph

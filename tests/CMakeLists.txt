@@ -14,8 +14,7 @@ if(NOT GSPH_PYTHON)
   find_program(GSPH_PYTHON NAMES python3 REQUIRED)
 endif()
 set(GSPH_TEST_ARGS --gsph $<TARGET_FILE:gsph_driver> --post ${PROJECT_SOURCE_DIR}/tools/gsph-post
-    --mpiexec ${MPIEXEC_EXECUTABLE} --examples ${PROJECT_SOURCE_DIR}/examples --data ${PROJECT_SOURCE_DIR}/tests/data
-    --work ${PROJECT_BINARY_DIR}/tests/work)
+    --mpiexec ${MPIEXEC_EXECUTABLE} --examples ${PROJECT_SOURCE_DIR}/examples --data ${PROJECT_SOURCE_DIR}/tests/data)
 if(GSPH_SANITIZE)
   # under the sanitizers: a short MPI regression (sanitizer_mpi), no validation runs
   set(GSPH_REGRESSION_TESTS sanitizer_mpi)
@@ -24,9 +23,29 @@ else()
       oscillating_plate oscillating_plate3d vertical_cut cohesive_collapse periodic infinite_slope slope_fos slope3d
       refine body_force rigid_motion floating_box footing passive_pressure interface_friction cutting_blade cutting_blade3d parallel_equivalence restart crash_safety output viewers malloc_dump bad_input arguments examples ts_types default_case help)
 endif()
+# The suite runs with ctest -j (tools/gsph-build): each test works in its own directory, and a test
+# that runs 2 ranks or 2 threads at once takes 2 of ctest's slots (PROCESSORS), so that no core is
+# oversubscribed by two tests; the longest tests start first (COST, seconds measured on 2 cores).
+set(GSPH_TWO_CORE_TESTS shapes soil_collapse_2d3d periodic slope3d elastic_beam3d parallel_equivalence refine restart body_force rigid_motion footing
+    cutting_blade cutting_blade3d interface_friction floating_box crash_safety viewers malloc_dump output bad_input sanitizer_mpi examples)
+set(GSPH_TEST_COST oscillating_plate3d 217 elastic_beam3d 212 vertical_cut 132 oscillating_plate 114 cutting_blade3d 109
+    slope_fos 94 refine 89 slope3d 83 soil_collapse_2d3d 71 bad_input 65 elastic_beam2d 54 examples 47 soil_at_rest 47 floating_box 45)
 foreach(t ${GSPH_REGRESSION_TESTS})
-  add_test(NAME regression_${t} COMMAND ${GSPH_PYTHON} ${PROJECT_SOURCE_DIR}/tests/regression/gsph_tests.py ${GSPH_TEST_ARGS} ${t})
-  set_tests_properties(regression_${t} PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1;${GSPH_SANITIZER_ENV}" TIMEOUT 900 LABELS sanitize)
+  add_test(NAME regression_${t} COMMAND ${GSPH_PYTHON} ${PROJECT_SOURCE_DIR}/tests/regression/gsph_tests.py ${GSPH_TEST_ARGS}
+           --work ${PROJECT_BINARY_DIR}/tests/work/${t} ${t})
+  set(slots 1)
+  if(t IN_LIST GSPH_TWO_CORE_TESTS)
+    set(slots 2)
+  endif()
+  # GSPH_TEST_SLOTS: gsph_tests.py refuses a run of more ranks x threads than the test's slots
+  set_tests_properties(regression_${t} PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1;GSPH_TEST_SLOTS=${slots};${GSPH_SANITIZER_ENV}" TIMEOUT 900 LABELS sanitize
+                       PROCESSORS ${slots})
+  list(FIND GSPH_TEST_COST ${t} k)
+  if(k GREATER -1)
+    math(EXPR k "${k} + 1")
+    list(GET GSPH_TEST_COST ${k} cost)
+    set_tests_properties(regression_${t} PROPERTIES COST ${cost})
+  endif()
 endforeach()
 
 if(NOT GSPH_SANITIZE)
@@ -43,6 +62,9 @@ if(GSPH_BUILD_PYTHON AND NOT GSPH_SANITIZE)
              ${PROJECT_SOURCE_DIR}/tests/python/test_${t}.py)
     set_tests_properties(python_${t} PROPERTIES TIMEOUT 900 ENVIRONMENT
       "OMP_NUM_THREADS=1;GSPH_BUILD=${PROJECT_BINARY_DIR};GSPH_DRIVER=$<TARGET_FILE:gsph_driver>;GSPH_MPIEXEC=${MPIEXEC_EXECUTABLE}")
+    if(t STREQUAL mpi)
+      set_tests_properties(python_${t} PROPERTIES PROCESSORS 2)
+    endif()
   endforeach()
 endif()
 

@@ -124,14 +124,14 @@ struct WallPass {
   }
 };
 
-PetscErrorCode SPHComputeDerived_Private(SPH sph)
+/* D of the owned and ghost particles from X; the owned walls' from their neighbours */
+static void DerivedLocal(SPH sph)
 {
   const PetscInt   dim = sph->dim, bs = sph->bs, nt = sph->nown + sph->nghost;
   const PetscReal *X   = sph->X.data();
   const PetscInt  *B   = sph->B.data();
   PetscReal       *D   = sph->D.data();
 
-  PetscFunctionBegin;
 #pragma omp parallel for schedule(static, 256) /* chunks: walls are skipped, and Morton order groups them */
   for (PetscInt p = 0; p < nt; p++) {
     const SPHBodyParams *b  = &sph->bparams[B[p]];
@@ -155,6 +155,26 @@ PetscErrorCode SPHComputeDerived_Private(SPH sph)
     WallPass<DIM> pass{X, sph->gravity, sph->M.data(), B, sph->bparams, D, bs};
     gsph::Traverse<DIM>(sph, gsph::StateSource(sph), K, pass);
   });
+}
+
+/* The derived quantities of a stage of the step (X, owned and ghosts, is its state): the owned
+   particles', then the ghosts' from their owners. */
+PetscErrorCode SPHComputeDerived_Private(SPH sph)
+{
+  PetscFunctionBegin;
+  DerivedLocal(sph);
   PetscCall(SPHHaloUpdateDerived_Private(sph));
+  PetscFunctionReturn(0);
+}
+
+/* The derived quantities of the state between steps, where they are read (the output's wall
+   pressure): once per prepared step, not at every step, which computes its own at each stage.
+   Not collective: the owned particles' only (the ghosts' are refreshed by the next stage). */
+PetscErrorCode SPHDerivedCurrent_Private(SPH sph)
+{
+  PetscFunctionBegin;
+  if (!sph->prepared || sph->derived_current) PetscFunctionReturn(0);
+  DerivedLocal(sph);
+  sph->derived_current = PETSC_TRUE;
   PetscFunctionReturn(0);
 }

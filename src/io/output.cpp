@@ -15,6 +15,7 @@ PetscErrorCode SPHComputePressure_Private(SPH sph, PetscReal *p)
   PetscInt  *body;
 
   PetscFunctionBegin;
+  PetscCall(SPHDerivedCurrent_Private(sph)); /* the walls' pressure of the current state */
   PetscCall(DMSwarmGetLocalSize(sph->sw, &n));
   PetscCall(DMSwarmGetField(sph->sw, SPH_FIELD_STATE, NULL, NULL, (void **)&state));
   PetscCall(DMSwarmGetField(sph->sw, SPH_FIELD_BODY, NULL, NULL, (void **)&body));

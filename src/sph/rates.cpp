@@ -29,6 +29,9 @@
    accelerations), the artificial-stress tensor R (6) with the particle spacing, and the
    displacement gradient (9) with the displacement (3) of the hourglass stiffness. */
 enum { Q_X = 0, Q_V = 3, Q_RHO = 6, Q_PR = 7, Q_C = 8, Q_H = 9, Q_M = 10, Q_VE = 11, Q_KIND = 14, Q_FRIC = 15, Q_BASE = 16 };
+/* The drift reads no pressure: its record holds the volume m/rho in p/rho^2's place (a division
+   per particle instead of one per pair, the same bits). */
+enum { Q_VOL = Q_PR };
 
 /* Offsets of a sweep's record: what it carries follows from the case and the phase. */
 struct RecordLayout {
@@ -37,11 +40,12 @@ struct RecordLayout {
   size_t art, dp;   /* artificial stress R (6) and the particle spacing, if carried */
   size_t grad, u;   /* hourglass: displacement gradient (9) and displacement (3), if carried */
   bool   solid, has_art, has_grad;
+  bool   vol; /* Q_VOL instead of Q_PR (the drift) */
 };
 
-static RecordLayout MakeRecordLayout(bool solid, bool art, bool hg)
+static RecordLayout MakeRecordLayout(bool solid, bool art, bool hg, bool vol)
 {
-  RecordLayout l = {Q_BASE, 0, 0, 0, 0, 0, 0, solid, solid && art, solid && hg};
+  RecordLayout l = {Q_BASE, 0, 0, 0, 0, 0, 0, solid, solid && art, solid && hg, vol};
   if (!solid) return l;
   l.sig = Q_BASE;
   l.gsh = Q_BASE + 6;
@@ -80,7 +84,7 @@ static void PackNeighbourData(SPH sph, const RecordLayout &lay)
       q[Q_VE + d] = d < dim ? Dp[3 + d] : 0.0;
     }
     q[Q_RHO]  = Dp[1];
-    q[Q_PR]   = Dp[0] / (Dp[1] * Dp[1]);
+    q[Q_PR]   = lay.vol ? M[p] / Dp[1] : Dp[0] / (Dp[1] * Dp[1]); /* Q_VOL or Q_PR */
     q[Q_C]    = Dp[2];
     q[Q_H]    = H[p];
     q[Q_M]    = M[p];
@@ -273,7 +277,8 @@ struct FluidPass {
       if (delta > 0 && qj[Q_KIND] == (PetscReal)SPH_BODY_FLUID) {
         PetscReal gx = 0;
         for (PetscInt d = 0; d < DIM; d++) gx -= g[d] * p.r[d]; /* g.(x_j - x_i) */
-        L.drho += delta * hij * 0.5 * (L.ci + qj[Q_C]) * (mj / rhoj) * (-2.0 * Fij) * ((rhoj - L.rhoi) - L.dcoef * gx);
+        const PetscReal Vj = PHASE == SPH_RATES_DRIFT ? qj[Q_VOL] : mj / rhoj;
+        L.drho += delta * hij * 0.5 * (L.ci + qj[Q_C]) * Vj * (-2.0 * Fij) * ((rhoj - L.rhoi) - L.dcoef * gx);
       }
     }
     if (PHASE == SPH_RATES_ALL || PHASE == SPH_RATES_KICK) {
@@ -492,7 +497,7 @@ struct SolidPass {
   void pair(PetscInt, const gsph::Pair<DIM> &p, Local &L) const
   {
     const PetscReal *qi = L.qi, *qj = p.rec;
-    const PetscReal  Fij = p.F, mj = qj[Q_M], rhoj = qj[Q_RHO], Vj = mj / rhoj;
+    const PetscReal  Fij = p.F, mj = qj[Q_M], rhoj = qj[Q_RHO], Vj = PHASE == SPH_RATES_DRIFT ? qj[Q_VOL] : mj / rhoj;
     if (Frictional(qj, L)) return; /* the wall walk's (FrictionPair) */
     if (PHASE != SPH_RATES_KICK) {
       PetscReal vr = 0;
@@ -539,7 +544,7 @@ struct SolidPass {
   void FrictionPair(const gsph::Pair<DIM> &p, Local &L) const
   {
     const PetscReal *qj = p.rec;
-    const PetscReal  VF = qj[Q_M] / qj[Q_RHO] * p.F, w = -VF;
+    const PetscReal  VF = (PHASE == SPH_RATES_DRIFT ? qj[Q_VOL] : qj[Q_M] / qj[Q_RHO]) * p.F, w = -VF;
     Fric            &f  = L.fr;
     PetscInt         k, slot = bp[B[p.j]].wslot;
     for (k = 0; k < f.ns && f.slot[k] != slot; k++) {}
@@ -765,7 +770,7 @@ static gsph::SweepResult RatesPhase(SPH sph, const Kernel K, PetscReal t, PetscR
   if (PHASE != SPH_RATES_DRIFT) SPHRigidForceBegin_Private(sph, t, &Rw, &cref);
   if (sph->has_solid) {
     /* the drift has no momentum term: neither artificial stress nor hourglass force */
-    const RecordLayout lay = MakeRecordLayout(true, PHASE != SPH_RATES_DRIFT && sph->art_eps > 0, PHASE != SPH_RATES_DRIFT && sph->hourglass > 0);
+    const RecordLayout lay = MakeRecordLayout(true, PHASE != SPH_RATES_DRIFT && sph->art_eps > 0, PHASE != SPH_RATES_DRIFT && sph->hourglass > 0, PHASE == SPH_RATES_DRIFT);
     PackNeighbourData(sph, lay);
     auto sweep = [&](auto fric) { /* interface friction: a loop of its own, so that the cases without it keep theirs */
       SolidPass<Kernel, DIM, PHASE, decltype(fric)::value> pass{sph->Q.data(), sph->X.data(), sph->B.data(), sph->bparams, F, sph->bs, lay, sph->av_alpha, sph->av_beta, damp, {sph->gravity[0], sph->gravity[1], sph->gravity[2]},
@@ -774,7 +779,7 @@ static gsph::SweepResult RatesPhase(SPH sph, const Kernel K, PetscReal t, PetscR
     };
     return sph->friction ? sweep(std::true_type{}) : sweep(std::false_type{});
   }
-  const RecordLayout lay = MakeRecordLayout(false, false, false);
+  const RecordLayout lay = MakeRecordLayout(false, false, false, PHASE == SPH_RATES_DRIFT);
   PackNeighbourData(sph, lay);
   FluidPass<DIM, PHASE> pass{sph->Q.data(), sph->B.data(), sph->bparams, F, sph->bs, sph->av_alpha, sph->av_beta, damp, sph->delta, {sph->gravity[0], sph->gravity[1], sph->gravity[2]}, {Rw, cref, sph->nbr_woff.data()}};
   return gsph::Traverse<DIM>(sph, FluidSource{sph->Q.data(), Q_BASE}, K, pass);
@@ -812,6 +817,7 @@ PetscErrorCode SPHComputeRates_Private(SPH sph, PetscReal t, const PetscReal *u,
   PetscCall(SPHHaloUpdateState_Private(sph, u));
   PetscCall(PetscLogEventBegin(SPH_Rates, 0, 0, 0, 0));
   PetscCall(SPHComputeDerived_Private(sph));
+  sph->derived_current = PETSC_FALSE; /* D is now the stage's, not the state's between steps */
   if (sph->has_solid && sph->hourglass > 0 && phase != SPH_RATES_DRIFT) {
     /* the hourglass force reads the displacement gradient of both particles of a pair: owned
        particles compute it, the halo brings the ghosts' */

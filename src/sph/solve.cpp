@@ -135,7 +135,8 @@ PetscErrorCode SPHPrepareStep_Private(SPH sph)
     PetscCall(SPHRefineApply_Private(sph, &nsplit));
     if (nsplit) PetscCall(SPHRebuild(sph));
   }
-  sph->prepared = PETSC_TRUE;
+  sph->prepared        = PETSC_TRUE;
+  sph->derived_current = PETSC_FALSE;
   if (sph->amax < 0) { /* first step of a fresh run: the force condition needs the initial accelerations */
     Vec U, F;
     PetscCall(SPHStateVecGet(sph, &U));
@@ -147,7 +148,9 @@ PetscErrorCode SPHPrepareStep_Private(SPH sph)
     PetscCall(SPHStateVecRestore(sph, &U));
     PetscReal a = sph->amax;
     PetscCall(MPIU_Allreduce(&a, &sph->amax, 1, MPIU_REAL, MPIU_MAX, PetscObjectComm((PetscObject)sph)));
-  } else PetscCall(SPHComputeDerived_Private(sph)); /* wall pressure etc. of the current state, for monitors and output */
+  }
+  /* the derived quantities of the state between steps (the walls' pressure) are computed where they
+     are read, by the output (SPHDerivedCurrent_Private): a step computes its own at each stage */
   PetscFunctionReturn(0);
 }
 

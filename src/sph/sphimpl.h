@@ -196,6 +196,7 @@ struct _p_SPH {
   PetscInt  monitor_interval; /* 0: off */
   PetscLogDouble wall_start;
   PetscBool prepared;          /* halo and neighbour lists are valid for the current step */
+  PetscBool derived_current;   /* D holds the derived quantities of the owned state between steps (not of a stage) */
   PetscBool rebuild;           /* force migrate + halo + neighbour rebuild at the next step */
   PetscInt  next_sort;         /* step at or after which the next rebuild re-sorts in Morton order */
   PetscInt  nrebuild;          /* number of rebuilds so far */
@@ -292,6 +293,7 @@ PETSC_INTERN PetscErrorCode SPHHaloUpdateDerived_Private(SPH);
 PETSC_INTERN PetscErrorCode SPHHaloUpdateGradient_Private(SPH);
 PETSC_INTERN PetscErrorCode SPHNeighboursBuild_Private(SPH);         /* partition/neighbours.cpp */
 PETSC_INTERN PetscErrorCode SPHComputeDerived_Private(SPH);          /* boundary/wall.cpp */
+PETSC_INTERN PetscErrorCode SPHDerivedCurrent_Private(SPH);          /* boundary/wall.cpp */
 PETSC_INTERN PetscErrorCode SPHRigidBodySetFromOptions_Private(SPH, SPHBody *, PetscInt); /* boundary/rigid.cpp */
 PETSC_INTERN PetscErrorCode SPHRigidSetFromOptions_Private(SPH, PetscOptionItems *);
 PETSC_INTERN PetscErrorCode SPHRigidSetUp_Private(SPH);

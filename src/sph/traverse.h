@@ -84,9 +84,20 @@ struct HasWalls : std::false_type {};
 template <class Pass>
 struct HasWalls<Pass, std::void_t<decltype(Pass::kWalls)>> : std::integral_constant<bool, Pass::kWalls> {};
 
-/* The pair (i, j) with j = p.j formed if j is inside the support; false: outside. */
+/* The kernel's scales at particle i's own h (Kernel::FScale, WScale), for the pairs that share it. */
+struct Scales {
+  PetscReal F, W;
+};
+template <int DIM, class Kernel, class Pass>
+static inline Scales ScalesAt(const Kernel &K, bool wantW, PetscReal hi)
+{
+  return Scales{Pass::kF ? K.template FScale<DIM>(hi) : 0.0, wantW ? K.template WScale<DIM>(hi) : 0.0};
+}
+
+/* The pair (i, j) with j = p.j formed if j is inside the support; false: outside. Where h_ij is
+   h_i (the particles share their h), the kernel's scales are i's, computed once for its walk. */
 template <int DIM, class Source, class Kernel, class Pass>
-static inline bool FormPair(const Source &src, const Kernel &K, PetscReal kappa2, bool wantW, const PetscReal *xi, PetscReal hi, Pair<DIM> &p)
+static inline bool FormPair(const Source &src, const Kernel &K, PetscReal kappa2, bool wantW, const PetscReal *xi, PetscReal hi, const Scales &si, Pair<DIM> &p)
 {
   p.rec = src.rec(p.j);
   p.r2  = 0;
@@ -97,8 +108,9 @@ static inline bool FormPair(const Source &src, const Kernel &K, PetscReal kappa2
   p.hij = 0.5 * (hi + src.h(p.j, p.rec));
   if (p.r2 >= kappa2 * p.hij * p.hij) return false;
   p.rij = PetscSqrtReal(p.r2);
-  p.F   = Pass::kF ? K.F(p.rij, p.hij) : 0.0;
-  p.W   = wantW ? K.W(p.rij, p.hij) : 0.0;
+  const bool own = p.hij == hi;
+  p.F = Pass::kF ? Kernel::FScaled(p.rij, p.hij, own ? si.F : K.template FScale<DIM>(p.hij)) : 0.0;
+  p.W = wantW ? Kernel::WScaled(p.rij, p.hij, own ? si.W : K.template WScale<DIM>(p.hij)) : 0.0;
   return true;
 }
 
@@ -107,10 +119,11 @@ template <int DIM, class Source, class Kernel, class Pass>
 __attribute__((noinline)) static void WalkWalls(const Source &src, const Kernel &K, PetscReal kappa2, bool wantW, const PetscInt *wb, PetscInt k0, PetscInt k1, PetscInt i, const Pass &P, typename Pass::Local &L)
 {
   const PetscReal *xi = src.rec(i), hi = src.h(i, xi);
+  const Scales     si = ScalesAt<DIM, Kernel, Pass>(K, wantW, hi);
   for (PetscInt k = k0; k < k1; k++) {
     Pair<DIM> p;
     p.j = wb[k];
-    if (FormPair<DIM, Source, Kernel, Pass>(src, K, kappa2, wantW, xi, hi, p)) P.pairWall(i, p, L);
+    if (FormPair<DIM, Source, Kernel, Pass>(src, K, kappa2, wantW, xi, hi, si, p)) P.pairWall(i, p, L);
   }
 }
 
@@ -136,11 +149,12 @@ static inline SweepResult Traverse(SPH sph, const Source src, const Kernel K, co
       typename Pass::Local L;
       if (!P.begin(i, L)) continue;
       const PetscReal *xi = src.rec(i), hi = src.h(i, xi);
+      const Scales     si = ScalesAt<DIM, Kernel, Pass>(K, wantW, hi);
       for (PetscInt k = off[i]; k < off[i + 1]; k++) {
         Pair<DIM> p;
         p.j = nb[k];
         if (!P.accept(i, p.j)) continue;
-        if (!FormPair<DIM, Source, Kernel, Pass>(src, K, kappa2, wantW, xi, hi, p)) continue;
+        if (!FormPair<DIM, Source, Kernel, Pass>(src, K, kappa2, wantW, xi, hi, si, p)) continue;
         pairs++;
         P.pair(i, p, L);
         if constexpr (Pass::kStop) {
@@ -148,7 +162,13 @@ static inline SweepResult Traverse(SPH sph, const Source src, const Kernel K, co
         }
       }
       if constexpr (HasWalls<Pass>::value) {
-        if (woff && woff[i + 1] > woff[i] && P.walls(i, L)) WalkWalls<DIM, Source, Kernel, Pass>(src, K, kappa2, wantW, wb, woff[i], woff[i + 1], i, P, L);
+        if (woff && woff[i + 1] > woff[i] && P.walls(i, L)) {
+          /* a copy goes to the out-of-line walk: had L's own address escaped, the compiler would keep
+             it in memory through the main loop, its sums a store-to-load chain (12% of the fluid kick) */
+          typename Pass::Local Lw = L;
+          WalkWalls<DIM, Source, Kernel, Pass>(src, K, kappa2, wantW, wb, woff[i], woff[i + 1], i, P, Lw);
+          L = Lw;
+        }
       }
       const PetscReal v = P.finish(i, L); /* once: PetscMax is a macro that evaluates its arguments twice */
       vmax              = PetscMax(vmax, v);

@@ -26,6 +26,12 @@ A = None
 
 
 def run(args, ranks=1, threads=1, check=True, cwd=None, timeout=None, retries=1):
+    # the cores ctest gives this test (tests/CMakeLists.txt): a run of several processes or threads
+    # in a one-core test would share its core with the test ctest runs beside it
+    slots = int(os.environ.get("GSPH_TEST_SLOTS", "0"))
+    if slots == 1 and ranks * threads > 1:
+        fail("test set-up: a run of %d rank(s) x %d thread(s) in a test that ctest gives one core: add the test to GSPH_TWO_CORE_TESTS in tests/CMakeLists.txt"
+             % (ranks, threads))
     cmd = [A.gsph] + args
     if ranks > 1 or A.always_mpi:
         cmd = [A.mpiexec, "--allow-run-as-root", "--oversubscribe", "--bind-to", "none", "-n", str(ranks)] + cmd
