@@ -194,8 +194,11 @@ TEST_P(Halo, GhostsAndNeighboursMatchGatheredBruteForce)
   PetscInt nglobal;
   PCHK(SPHGetNumberOfParticles(sph, NULL, &nglobal));
 
-  /* after set-up */
+  /* after set-up; each check after the derived quantities of a stage (SPHComputeDerived_Private:
+     the owned particles', then the ghosts' through the halo), which the preparation of a step no
+     longer computes (the stages do, and the output where it reads them) */
   PCHK(SPHPrepareStep_Private(sph));
+  PCHK(SPHComputeDerived_Private(sph));
   PCHK(Gather(sph, G));
   EXPECT_EQ(G.N, nglobal);
   EXPECT_GT(sph->nown, 0) << "rank " << rank << " owns no particle";
@@ -208,6 +211,7 @@ TEST_P(Halo, GhostsAndNeighboursMatchGatheredBruteForce)
   const PetscInt nrebuild = sph->nrebuild;
   for (int s = 0; s < 4; s++) PCHK(SPHStep(sph));
   PCHK(SPHPrepareStep_Private(sph));
+  PCHK(SPHComputeDerived_Private(sph));
   PCHK(Gather(sph, G));
   EXPECT_EQ(sph->nrebuild, nrebuild) << "the lists were rebuilt: the reuse path is not tested";
   CheckHalo(sph, G, "after 4 steps");
@@ -216,6 +220,7 @@ TEST_P(Halo, GhostsAndNeighboursMatchGatheredBruteForce)
   sph->rebuild  = PETSC_TRUE;
   sph->prepared = PETSC_FALSE;
   PCHK(SPHPrepareStep_Private(sph));
+  PCHK(SPHComputeDerived_Private(sph));
   PCHK(Gather(sph, G));
   EXPECT_EQ(G.N, nglobal);
   CheckHalo(sph, G, "after a rebuild");
