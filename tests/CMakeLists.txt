@@ -37,7 +37,7 @@ foreach(t ${GSPH_REGRESSION_TESTS})
   if(t IN_LIST GSPH_TWO_CORE_TESTS)
     set(slots 2)
   endif()
-  # GSPH_TEST_SLOTS: gsph_tests.py refuses a run of more ranks x threads than the test's slots
+  # GSPH_TEST_SLOTS: gsph_tests.py refuses a run of several ranks or threads in a one-slot test
   set_tests_properties(regression_${t} PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1;GSPH_TEST_SLOTS=${slots};${GSPH_SANITIZER_ENV}" TIMEOUT 900 LABELS sanitize
                        PROCESSORS ${slots})
   list(FIND GSPH_TEST_COST ${t} k)

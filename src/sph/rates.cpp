@@ -32,6 +32,12 @@ enum { Q_X = 0, Q_V = 3, Q_RHO = 6, Q_PR = 7, Q_C = 8, Q_H = 9, Q_M = 10, Q_VE =
 /* The drift reads no pressure: its record holds the volume m/rho in p/rho^2's place (a division
    per particle instead of one per pair, the same bits). */
 enum { Q_VOL = Q_PR };
+/* Neighbour j's volume m/rho from its record: the drift's carries it, the other phases divide. */
+template <int PHASE>
+static inline PetscReal RecordVolume(const PetscReal *qj)
+{
+  return PHASE == SPH_RATES_DRIFT ? qj[Q_VOL] : qj[Q_M] / qj[Q_RHO];
+}
 
 /* Offsets of a sweep's record: what it carries follows from the case and the phase. */
 struct RecordLayout {
@@ -277,7 +283,7 @@ struct FluidPass {
       if (delta > 0 && qj[Q_KIND] == (PetscReal)SPH_BODY_FLUID) {
         PetscReal gx = 0;
         for (PetscInt d = 0; d < DIM; d++) gx -= g[d] * p.r[d]; /* g.(x_j - x_i) */
-        const PetscReal Vj = PHASE == SPH_RATES_DRIFT ? qj[Q_VOL] : mj / rhoj;
+        const PetscReal Vj = RecordVolume<PHASE>(qj);
         L.drho += delta * hij * 0.5 * (L.ci + qj[Q_C]) * Vj * (-2.0 * Fij) * ((rhoj - L.rhoi) - L.dcoef * gx);
       }
     }
@@ -497,7 +503,7 @@ struct SolidPass {
   void pair(PetscInt, const gsph::Pair<DIM> &p, Local &L) const
   {
     const PetscReal *qi = L.qi, *qj = p.rec;
-    const PetscReal  Fij = p.F, mj = qj[Q_M], rhoj = qj[Q_RHO], Vj = PHASE == SPH_RATES_DRIFT ? qj[Q_VOL] : mj / rhoj;
+    const PetscReal  Fij = p.F, mj = qj[Q_M], rhoj = qj[Q_RHO], Vj = RecordVolume<PHASE>(qj);
     if (Frictional(qj, L)) return; /* the wall walk's (FrictionPair) */
     if (PHASE != SPH_RATES_KICK) {
       PetscReal vr = 0;
@@ -544,7 +550,7 @@ struct SolidPass {
   void FrictionPair(const gsph::Pair<DIM> &p, Local &L) const
   {
     const PetscReal *qj = p.rec;
-    const PetscReal  VF = (PHASE == SPH_RATES_DRIFT ? qj[Q_VOL] : qj[Q_M] / qj[Q_RHO]) * p.F, w = -VF;
+    const PetscReal  VF = RecordVolume<PHASE>(qj) * p.F, w = -VF;
     Fric            &f  = L.fr;
     PetscInt         k, slot = bp[B[p.j]].wslot;
     for (k = 0; k < f.ns && f.slot[k] != slot; k++) {}
