@@ -3,7 +3,9 @@
    r_ij < kappa h_ij + skin (h_ij = (h_i + h_j)/2, skin = -sph_skin kappa h_max), found through
    counting-sort cell lists. Built once per step, it stays valid for all RK stages of the step
    because no particle moves more than half the skin in a step (the time step enforces it).
-   Two passes (count, fill) so the OpenMP threads write disjoint parts with no atomics. A wall
+   Two passes (count, fill) so the OpenMP threads write disjoint parts with no atomics; both read
+   the candidates packed in the counting sort's order (positions, h, a wall flag: contiguous runs
+   a row of cells long, in the pair records' buffer), the count without a branch. A wall
    particle only needs its fluid neighbours (for the pressure extrapolation), so wall-wall pairs
    are left out: walls are most of the particles of a small tank in 3D.
 
@@ -38,28 +40,107 @@
 #define SPH_NBR_MAX_CLASSES 8
 #define SPH_NBR_CELLS_PER_PARTICLE 8
 
-/* The pair test of both searches: candidates jb..je (positions in the counting sort idx) for owned
-   particle i at xi; cnt listed so far. Pass 0 counts the listed neighbours, pass 1 also writes them
-   to out. Arguments by value: the compiler keeps them in registers across the loop (through a
-   struct or a reference it reloads them after every store to out). */
-static inline PetscInt ScanCandidates(PetscInt pass, PetscInt i, const PetscReal *xi, PetscBool wi, PetscInt jb, PetscInt je, PetscInt cnt, PetscInt *out, const PetscInt *idx, const PetscReal *X, const PetscReal *H, const PetscInt *B, const SPHBodyParams *bp, PetscInt dim, PetscInt bs, PetscReal kappa, PetscReal skin)
+/* The candidates of both searches, packed in the counting sort's order (structure of arrays): the
+   scans read them as contiguous runs, not through idx into the state's records. */
+struct Packed {
+  const PetscReal *x[3], *h, *w; /* positions, smoothing lengths, 1 for a wall particle */
+  const PetscInt  *id;           /* the local index (idx) */
+};
+
+/* Pack the candidates into scratch, the pair records' buffer (Q is packed afresh by every rate
+   evaluation and not read between them): (dim + 2) nt values, within its 16 nt, so the search
+   takes no memory of its own. Threaded. */
+static Packed PackCandidates(SPH sph, PetscInt nt, const std::vector<PetscInt> &idx)
 {
-  for (PetscInt jj = jb; jj < je; jj++) {
+  const PetscInt       dim = sph->dim, bs = sph->bs;
+  const PetscReal     *X = sph->X.data(), *H = sph->H.data();
+  const PetscInt      *B = sph->B.data();
+  const SPHBodyParams *bp = sph->bparams;
+  if (sph->Q.size() < (size_t)(dim + 2) * nt) sph->Q.resize((size_t)(dim + 2) * nt);
+  PetscReal *q = sph->Q.data();
+  Packed     pk;
+  for (PetscInt d = 0; d < 3; d++) pk.x[d] = q + (size_t)PetscMin(d, dim - 1) * nt;
+  pk.h  = q + (size_t)dim * nt;
+  pk.w  = q + (size_t)(dim + 1) * nt;
+  pk.id = idx.data();
+#pragma omp parallel for schedule(static)
+  for (PetscInt jj = 0; jj < nt; jj++) {
     const PetscInt j = idx[jj];
-    if (j == i || (wi && bp[B[j]].kind == SPH_BODY_WALL)) continue;
-    const PetscReal *xj = X + (size_t)j * bs;
-    PetscReal        r2 = 0;
-    for (PetscInt d = 0; d < dim; d++) {
-      const PetscReal dx = xi[d] - xj[d];
-      r2 += dx * dx;
-    }
-    const PetscReal rs = 0.5 * kappa * (H[i] + H[j]) + skin;
-    if (r2 < rs * rs) {
-      if (pass) out[cnt] = j;
-      cnt++;
-    }
+    for (PetscInt d = 0; d < dim; d++) q[(size_t)d * nt + jj] = X[(size_t)j * bs + d];
+    q[(size_t)dim * nt + jj]       = H[j];
+    q[(size_t)(dim + 1) * nt + jj] = bp[B[j]].kind == SPH_BODY_WALL ? 1.0 : 0.0;
+  }
+  return pk;
+}
+
+/* The pair test of both searches, r_ij < kappa h_ij + skin, over candidates jb..je (positions in
+   the counting sort) for owned particle i at xi with smoothing length hi; a wall particle (wi)
+   lists no wall. Count: the number listed, particle i itself included (it is always among its
+   candidates, at r = 0; a wall excludes itself as a wall), branch-free so that the loop
+   vectorises. Fill: appends the listed indices, i excluded, to out from cnt on, in candidate
+   order; writes one slot past the last listed (out has room: the candidates' count). */
+template <int DIM>
+static inline PetscReal Distance2(const PetscReal xi[], const PetscReal *x0, const PetscReal *x1, const PetscReal *x2, PetscInt jj)
+{
+  PetscReal dx = xi[0] - x0[jj], r2 = dx * dx; /* the order of the sum of the search before packing */
+  dx = xi[1] - x1[jj];
+  r2 += dx * dx;
+  if (DIM == 3) {
+    dx = xi[2] - x2[jj];
+    r2 += dx * dx;
+  }
+  return r2;
+}
+
+template <int DIM>
+static inline PetscInt CountCandidates(const PetscReal xi[], PetscReal hi, PetscBool wi, PetscInt jb, PetscInt je, const Packed &pk, PetscReal hk, PetscReal skin)
+{
+  const PetscReal *x0 = pk.x[0], *x1 = pk.x[1], *x2 = pk.x[2], *h = pk.h, *w = pk.w;
+  const PetscReal  wlim = wi ? 0.5 : 2.0; /* a wall lists w = 0 only */
+  PetscInt         cnt  = 0;
+#pragma omp simd reduction(+ : cnt)
+  for (PetscInt jj = jb; jj < je; jj++) {
+    const PetscReal r2 = Distance2<DIM>(xi, x0, x1, x2, jj), rs = hk * (hi + h[jj]) + skin;
+    cnt += (PetscInt)((r2 < rs * rs) & (w[jj] < wlim));
   }
   return cnt;
+}
+
+template <int DIM>
+static inline PetscInt FillCandidates(PetscInt i, const PetscReal xi[], PetscReal hi, PetscBool wi, PetscInt jb, PetscInt je, PetscInt cnt, PetscInt *out, const Packed &pk, PetscReal hk, PetscReal skin)
+{
+  const PetscReal *x0 = pk.x[0], *x1 = pk.x[1], *x2 = pk.x[2], *h = pk.h, *w = pk.w;
+  const PetscInt  *id   = pk.id;
+  const PetscReal  wlim = wi ? 0.5 : 2.0;
+  for (PetscInt jj = jb; jj < je; jj++) {
+    const PetscReal r2 = Distance2<DIM>(xi, x0, x1, x2, jj), rs = hk * (hi + h[jj]) + skin;
+    const PetscInt  j  = id[jj];
+    out[cnt]           = j;
+    cnt += (PetscInt)((r2 < rs * rs) & (w[jj] < wlim) & (j != i));
+  }
+  return cnt;
+}
+
+/* One run of candidates jb..je for particle i: pass 0 adds their count to cnt, pass 1 appends the
+   listed ones to scratch (grown as needed). */
+static inline PetscInt ScanRun(PetscInt pass, PetscInt dim, PetscInt i, const PetscReal *xi, PetscReal hi, PetscBool wi, PetscInt jb, PetscInt je, PetscInt cnt, std::vector<PetscInt> &scratch, const Packed &pk, PetscReal hk, PetscReal skin)
+{
+  if (!pass) return cnt + (dim == 3 ? CountCandidates<3>(xi, hi, wi, jb, je, pk, hk, skin) : CountCandidates<2>(xi, hi, wi, jb, je, pk, hk, skin));
+  if (scratch.size() < (size_t)(cnt + je - jb + 1)) scratch.resize((size_t)(cnt + je - jb + 1) * 2);
+  return dim == 3 ? FillCandidates<3>(i, xi, hi, wi, jb, je, cnt, scratch.data(), pk, hk, skin) : FillCandidates<2>(i, xi, hi, wi, jb, je, cnt, scratch.data(), pk, hk, skin);
+}
+
+/* The end of particle i's scan: pass 0 stores its count (i itself counted, not listed), pass 1
+   copies its list into place. Returns 1 where the fill found another length than the count. */
+static inline PetscInt ScanEnd(PetscInt pass, PetscInt i, PetscBool wi, PetscInt cnt, const std::vector<PetscInt> &scratch, std::vector<PetscInt> &noff, std::vector<PetscInt> &nidx)
+{
+  if (!pass) {
+    noff[i + 1] = cnt - (wi ? 0 : 1);
+    return 0;
+  }
+  if (cnt != noff[i + 1] - noff[i]) return 1;
+  std::copy(scratch.data(), scratch.data() + cnt, nidx.data() + noff[i]);
+  return 0;
 }
 
 namespace {
@@ -105,20 +186,22 @@ static PetscErrorCode BuildSingleGrid(SPH sph, PetscInt64 *ncand)
   PetscInt64          cand = 0;
 
   PetscFunctionBegin;
-  /* global cell coordinates of every particle, and the bounding box of cells in use */
-  std::vector<PetscInt> &cell = sph->tmpi;
-  cell.resize((size_t)nt * 3);
+  /* the bounding box of the cells in use, then each particle's cell in it (threaded: min and max
+     are exact in any order) */
+  const auto gcell = [&](PetscInt p, PetscInt d) {
+    const PetscInt c = (PetscInt)PetscFloorReal((X[p * bs + d] - P->lo[d]) * ics[d]);
+    return c < 0 ? 0 : (c >= P->nc[d] ? P->nc[d] - 1 : c);
+  };
   for (PetscInt d = 0; d < dim; d++) {
     cmin[d] = PETSC_MAX_INT;
     cmax[d] = -1;
   }
+#pragma omp parallel for schedule(static) reduction(min : cmin[:3]) reduction(max : cmax[:3])
   for (PetscInt p = 0; p < nt; p++)
     for (PetscInt d = 0; d < dim; d++) {
-      PetscInt c = (PetscInt)PetscFloorReal((X[p * bs + d] - P->lo[d]) * ics[d]);
-      c          = c < 0 ? 0 : (c >= P->nc[d] ? P->nc[d] - 1 : c);
-      cell[p * 3 + d] = c;
-      cmin[d]         = PetscMin(cmin[d], c);
-      cmax[d]         = PetscMax(cmax[d], c);
+      const PetscInt c = gcell(p, d);
+      cmin[d]          = PetscMin(cmin[d], c);
+      cmax[d]          = PetscMax(cmax[d], c);
     }
   if (nt == 0)
     for (PetscInt d = 0; d < dim; d++) cmin[d] = cmax[d] = 0;
@@ -127,43 +210,53 @@ static PetscErrorCode BuildSingleGrid(SPH sph, PetscInt64 *ncand)
   PetscCheck(ncell < PETSC_MAX_INT, PETSC_COMM_SELF, PETSC_ERR_SUP, "Local cell box of %" PetscInt64_FMT " cells is too large", ncell);
   auto lcell = [&](PetscInt cx, PetscInt cy, PetscInt cz) { return (cx - cmin[0]) + ext[0] * ((cy - cmin[1]) + ext[1] * (cz - cmin[2])); };
 
-  /* counting sort of particles by local cell (the cell triples are compacted in place) */
-  for (PetscInt p = 0; p < nt; p++) cell[p] = lcell(cell[3 * p], cell[3 * p + 1], dim == 3 ? cell[3 * p + 2] : 0);
+  /* counting sort of particles by local cell */
+  std::vector<PetscInt> &cell = sph->tmpi;
+  cell.resize(nt);
+#pragma omp parallel for schedule(static)
+  for (PetscInt p = 0; p < nt; p++) cell[p] = lcell(gcell(p, 0), gcell(p, 1), dim == 3 ? gcell(p, 2) : 0);
   std::vector<PetscInt> &off = sph->cell_off, &idx = sph->cell_idx;
   CellSort(nt, ncell, cell.data(), off, idx);
 
   /* Verlet lists of owned particles: count, prefix sum, fill */
   std::vector<PetscInt> &noff = sph->nbr_off, &nidx = sph->nbr_idx;
+  const Packed           pk = PackCandidates(sph, nt, idx);
+  const PetscReal        hk = 0.5 * kappa;
   noff.resize(n + 1);
   noff[0]         = 0;
   const PetscInt kz = dim == 3 ? 1 : 0;
+  PetscInt       bad = 0;
   for (PetscInt pass = 0; pass < 2; pass++) {
-#pragma omp parallel for schedule(dynamic, 256) reduction(+ : cand)
-    for (PetscInt i = 0; i < n; i++) {
-      const PetscReal *xi = X + (size_t)i * bs;
-      const PetscBool  wi = (PetscBool)(sph->bparams[B[i]].kind == SPH_BODY_WALL);
-      PetscInt         ci[3];
-      for (PetscInt d = 0; d < 3; d++) ci[d] = d < dim ? (PetscInt)PetscFloorReal((xi[d] - P->lo[d]) * ics[d]) : 0;
-      for (PetscInt d = 0; d < dim; d++) ci[d] = ci[d] < 0 ? 0 : (ci[d] >= P->nc[d] ? P->nc[d] - 1 : ci[d]);
-      /* nidx.data() + offset, not &nidx[offset]: the lists may be empty (nidx.data() may be null) */
-      PetscInt cnt = 0, *out = pass ? nidx.data() + noff[i] : NULL;
-      for (PetscInt dz = -kz; dz <= kz; dz++) {
-        const PetscInt cz = ci[2] + dz;
-        if (dim == 3 && (cz < cmin[2] || cz > cmax[2])) continue;
-        for (PetscInt dy = -1; dy <= 1; dy++) {
-          const PetscInt cy = ci[1] + dy;
-          if (cy < cmin[1] || cy > cmax[1]) continue;
-          const PetscInt cx0 = PetscMax(ci[0] - 1, cmin[0]), cx1 = PetscMin(ci[0] + 1, cmax[0]);
-          /* cells cx0..cx1 of one row are contiguous in the counting sort */
-          const PetscInt jb = off[lcell(cx0, cy, cz)], je = off[lcell(cx1, cy, cz) + 1];
-          if (!pass) cand += je - jb;
-          cnt = ScanCandidates(pass, i, xi, wi, jb, je, cnt, out, idx.data(), X, H, B, sph->bparams, dim, bs, kappa, skin);
+#pragma omp parallel reduction(+ : cand, bad)
+    {
+      std::vector<PetscInt> scratch; /* the fill's branch-free stores, then copied to the list */
+#pragma omp for schedule(dynamic, 256)
+      for (PetscInt i = 0; i < n; i++) {
+        const PetscReal *xi = X + (size_t)i * bs, hi = H[i];
+        const PetscBool  wi = (PetscBool)(sph->bparams[B[i]].kind == SPH_BODY_WALL);
+        PetscInt         ci[3];
+        for (PetscInt d = 0; d < 3; d++) ci[d] = d < dim ? (PetscInt)PetscFloorReal((xi[d] - P->lo[d]) * ics[d]) : 0;
+        for (PetscInt d = 0; d < dim; d++) ci[d] = ci[d] < 0 ? 0 : (ci[d] >= P->nc[d] ? P->nc[d] - 1 : ci[d]);
+        PetscInt cnt = 0;
+        for (PetscInt dz = -kz; dz <= kz; dz++) {
+          const PetscInt cz = ci[2] + dz;
+          if (dim == 3 && (cz < cmin[2] || cz > cmax[2])) continue;
+          for (PetscInt dy = -1; dy <= 1; dy++) {
+            const PetscInt cy = ci[1] + dy;
+            if (cy < cmin[1] || cy > cmax[1]) continue;
+            const PetscInt cx0 = PetscMax(ci[0] - 1, cmin[0]), cx1 = PetscMin(ci[0] + 1, cmax[0]);
+            /* cells cx0..cx1 of one row are contiguous in the counting sort */
+            const PetscInt jb = off[lcell(cx0, cy, cz)], je = off[lcell(cx1, cy, cz) + 1];
+            if (!pass) cand += je - jb;
+            cnt = ScanRun(pass, dim, i, xi, hi, wi, jb, je, cnt, scratch, pk, hk, skin);
+          }
         }
+        bad += ScanEnd(pass, i, wi, cnt, scratch, noff, nidx);
       }
-      if (!pass) noff[i + 1] = cnt;
     }
     if (!pass) ListsAllocate(n, noff, nidx);
   }
+  PetscCheck(!bad, PETSC_COMM_SELF, PETSC_ERR_PLIB, "neighbour lists: %" PetscInt_FMT " particles filled a list of another length than they counted", bad);
   *ncand = cand;
   PetscFunctionReturn(0);
 }
@@ -278,14 +371,20 @@ static PetscErrorCode BuildClasses(SPH sph, HClass cls[], PetscInt nc, PetscInt6
      the largest coordinate, far below any cell. */
   const PetscReal tol = 64 * PETSC_MACHINE_EPSILON * (xabs + cls[0].cs);
   std::vector<PetscInt> &noff = sph->nbr_off, &nidx = sph->nbr_idx;
+  const Packed           pk = PackCandidates(sph, nt, idx);
+  const PetscReal        hk = 0.5 * kappa;
+  PetscInt               bad = 0;
   noff.resize(n + 1);
   noff[0] = 0;
   for (PetscInt pass = 0; pass < 2; pass++) {
-#pragma omp parallel for schedule(dynamic, 256) reduction(+ : cand)
+#pragma omp parallel reduction(+ : cand, bad)
+    {
+    std::vector<PetscInt> scratch;
+#pragma omp for schedule(dynamic, 256)
     for (PetscInt i = 0; i < n; i++) {
-      const PetscReal *xi = X + (size_t)i * bs;
+      const PetscReal *xi = X + (size_t)i * bs, hi = H[i];
       const PetscBool  wi = (PetscBool)(sph->bparams[B[i]].kind == SPH_BODY_WALL);
-      PetscInt         cnt = 0, *out = pass ? nidx.data() + noff[i] : NULL;
+      PetscInt         cnt = 0;
       for (PetscInt k = 0; k < nc; k++) {
         const HClass   *c = &cls[k];
         const PetscReal R = 0.5 * kappa * (H[i] + c->h) + skin + tol;
@@ -311,14 +410,16 @@ static PetscErrorCode BuildClasses(SPH sph, HClass cls[], PetscInt nc, PetscInt6
             const PetscInt64 row = c->base + c->ext[0] * (cy + (PetscInt64)c->ext[1] * cz);
             const PetscInt   jb = off[row + cx0], je = off[row + cx1 + 1];
             if (!pass) cand += je - jb;
-            cnt = ScanCandidates(pass, i, xi, wi, jb, je, cnt, out, idx.data(), X, H, B, sph->bparams, dim, bs, kappa, skin);
+            cnt = ScanRun(pass, dim, i, xi, hi, wi, jb, je, cnt, scratch, pk, hk, skin);
           }
         }
       }
-      if (!pass) noff[i + 1] = cnt;
+      bad += ScanEnd(pass, i, wi, cnt, scratch, noff, nidx);
+    }
     }
     if (!pass) ListsAllocate(n, noff, nidx);
   }
+  PetscCheck(!bad, PETSC_COMM_SELF, PETSC_ERR_PLIB, "neighbour lists: %" PetscInt_FMT " particles filled a list of another length than they counted", bad);
   *ncand = cand;
   PetscFunctionReturn(0);
 }
