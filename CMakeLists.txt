@@ -77,6 +77,9 @@ set_source_files_properties(${PROJECT_SOURCE_DIR}/src/geometry/mesh.cpp PROPERTI
   COMPILE_OPTIONS "$<$<CXX_COMPILER_ID:GNU>:-frounding-math>")
 target_link_libraries(gsph PRIVATE ${GSPH_MPFR_LIBRARY} ${GSPH_GMP_LIBRARY})
 target_link_libraries(gsph_objects INTERFACE ${GSPH_MPFR_LIBRARY} ${GSPH_GMP_LIBRARY})
+# sqrt and friends inline without the errno branch: no result changes (GSPH reads errno of no math
+# call), a branch less per sqrt in the pair loops
+target_compile_options(gsph_objects PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-fno-math-errno>)
 if(GSPH_NATIVE)
   target_compile_options(gsph_objects PRIVATE -march=native)
 endif()
