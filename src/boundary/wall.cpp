@@ -49,7 +49,7 @@ struct WallPass {
   const PetscInt      *B;
   const SPHBodyParams *bp;
   PetscReal           *D;
-  PetscInt             bs;
+  PetscInt             bs, nd; /* nd: D's stride; the walls' stress (D[6..11]) where it is SPH_DERIVED (solids) */
 
   struct Local {
     const SPHBodyParams *bi;
@@ -72,14 +72,15 @@ struct WallPass {
   void pair(PetscInt, const gsph::Pair<DIM> &p, Local &L) const
   {
     const PetscReal  w = p.W, rhoj = p.rec[2 * DIM];
-    const PetscReal *Dj = D + (size_t)p.j * SPH_DERIVED;
+    const PetscReal *Dj = D + (size_t)p.j * nd;
     PetscReal        gr = 0;
     for (PetscInt d = 0; d < DIM; d++) gr += g[d] * p.r[d];
     L.sw += w;
     L.sp += Dj[0] * w;
     L.sg += rhoj * gr * w;
     for (PetscInt d = 0; d < DIM; d++) L.sv[d] += p.rec[DIM + d] * w;
-    for (PetscInt c = 0; c < 6; c++) L.ss[c] += Dj[6 + c] * w;
+    if (nd == SPH_DERIVED)
+      for (PetscInt c = 0; c < 6; c++) L.ss[c] += Dj[6 + c] * w;
     if (bp[B[p.j]].kind == SPH_BODY_SOLID) L.solid = PETSC_TRUE;
     const PetscReal VF = M[p.j] / rhoj * p.F; /* V_j grad_w W_wj = V_j F x_wj */
     for (PetscInt d = 0; d < DIM; d++) L.sn[d] += VF * p.r[d];
@@ -87,15 +88,17 @@ struct WallPass {
   PetscReal finish(PetscInt i, Local &L) const
   {
     const SPHBodyParams *bi = L.bi;
-    PetscReal           *Di = D + (size_t)i * SPH_DERIVED;
+    PetscReal           *Di = D + (size_t)i * nd;
     const PetscReal     *vw = X + (size_t)i * bs + DIM; /* the wall particle's own velocity (a moving wall's, src/boundary/rigid.cpp) */
     if (L.sw > 0) {
       const PetscReal p = PetscMax(0.0, (L.sp + L.sg) / L.sw);
       PetscReal       mean;
-      for (PetscInt c = 0; c < 6; c++) Di[6 + c] = (L.ss[c] - (c < 3 ? L.sg : 0.0)) / L.sw;
-      mean = (Di[6] + Di[7] + Di[8]) / 3.0;
-      if (mean > 0)
-        for (PetscInt c = 0; c < 3; c++) Di[6 + c] -= mean;
+      if (nd == SPH_DERIVED) {
+        for (PetscInt c = 0; c < 6; c++) Di[6 + c] = (L.ss[c] - (c < 3 ? L.sg : 0.0)) / L.sw;
+        mean = (Di[6] + Di[7] + Di[8]) / 3.0;
+        if (mean > 0)
+          for (PetscInt c = 0; c < 3; c++) Di[6 + c] -= mean;
+      }
       Di[0] = p;
       Di[1] = SPHTaitDensity(bi, p);
       /* interface friction: free-slip, seen by the artificial viscosity only (src/sph/rates.cpp) */
@@ -114,7 +117,7 @@ struct WallPass {
         }
       }
     } else {
-      for (PetscInt c = 0; c < 6; c++) Di[6 + c] = 0;
+      for (PetscInt c = 6; c < nd; c++) Di[c] = 0;
       Di[0] = 0;
       Di[1] = bi->rho0;
       for (PetscInt d = 0; d < DIM; d++) Di[3 + d] = vw[d];
@@ -136,7 +139,7 @@ static void DerivedLocal(SPH sph)
   for (PetscInt p = 0; p < nt; p++) {
     const SPHBodyParams *b  = &sph->bparams[B[p]];
     const PetscReal     *xp = X + (size_t)p * bs;
-    PetscReal           *Dp = D + (size_t)p * SPH_DERIVED;
+    PetscReal           *Dp = D + (size_t)p * sph->nderived;
     if (b->kind == SPH_BODY_WALL) continue;
     Dp[1] = xp[2 * dim];
     Dp[2] = b->c0;
@@ -147,12 +150,12 @@ static void DerivedLocal(SPH sph)
       Dp[0] = -(sig[0] + sig[1] + sig[2]) / 3.0;
     } else {
       Dp[0] = SPHTaitPressure(b, xp[2 * dim]);
-      for (PetscInt c = 0; c < 6; c++) Dp[6 + c] = c < 3 ? -Dp[0] : 0.0;
+      for (PetscInt c = 6; c < sph->nderived; c++) Dp[c] = c < 9 ? -Dp[0] : 0.0;
     }
   }
   gsph::WithKernel(sph, [&](auto K, auto Dm) {
     constexpr int  DIM = decltype(Dm)::value;
-    WallPass<DIM> pass{X, sph->gravity, sph->M.data(), B, sph->bparams, D, bs};
+    WallPass<DIM> pass{X, sph->gravity, sph->M.data(), B, sph->bparams, D, bs, sph->nderived};
     gsph::Traverse<DIM>(sph, gsph::StateSource(sph), K, pass);
   });
 }

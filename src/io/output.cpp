@@ -26,7 +26,7 @@ PetscErrorCode SPHComputePressure_Private(SPH sph, PetscReal *p)
       const PetscReal *sig = state + i * sph->bs + SPH_SOFF(sph->dim);
       p[i]                 = -(sig[0] + sig[1] + sig[2]) / 3.0;
     }
-    else p[i] = (sph->prepared || sph->D.size() >= (size_t)n * SPH_DERIVED) && i < sph->nown ? sph->D[(size_t)i * SPH_DERIVED] : 0.0;
+    else p[i] = (sph->prepared || sph->D.size() >= (size_t)n * sph->nderived) && i < sph->nown ? sph->D[(size_t)i * sph->nderived] : 0.0;
   }
   PetscCall(DMSwarmRestoreField(sph->sw, SPH_FIELD_BODY, NULL, NULL, (void **)&body));
   PetscCall(DMSwarmRestoreField(sph->sw, SPH_FIELD_STATE, NULL, NULL, (void **)&state));

@@ -168,7 +168,7 @@ PetscErrorCode SPHHaloBuild_Private(SPH sph)
   /* 5. Constant particle attributes for owned + ghost, and the state at the start of the step. */
   const PetscInt nt = n + nghost;
   sph->X.resize((size_t)nt * bs);
-  sph->D.resize((size_t)nt * SPH_DERIVED);
+  sph->D.resize((size_t)nt * sph->nderived);
   sph->M.resize(nt);
   sph->H.resize(nt);
   sph->B.resize(nt);
@@ -233,7 +233,7 @@ static PetscErrorCode HaloUpdateRecords(SPH sph, MPI_Datatype unit, PetscReal *v
 PetscErrorCode SPHHaloUpdateDerived_Private(SPH sph)
 {
   PetscFunctionBegin;
-  PetscCall(HaloUpdateRecords(sph, sph->unit_derived, sph->D.data(), SPH_DERIVED));
+  PetscCall(HaloUpdateRecords(sph, sph->unit_derived, sph->D.data(), (size_t)sph->nderived));
   PetscFunctionReturn(0);
 }
 

@@ -82,7 +82,7 @@ static void PackNeighbourData(SPH sph, const RecordLayout &lay)
 
 #pragma omp parallel for schedule(static, 256) /* chunks: solids (artificial stress) and walls cost differently, and Morton order groups them */
   for (PetscInt p = 0; p < nt; p++) {
-    const PetscReal *x = X + (size_t)p * bs, *Dp = D + (size_t)p * SPH_DERIVED;
+    const PetscReal *x = X + (size_t)p * bs, *Dp = D + (size_t)p * sph->nderived;
     PetscReal       *q = Q + (size_t)p * stride;
     for (PetscInt d = 0; d < 3; d++) {
       q[Q_X + d]  = d < dim ? x[d] : 0.0;

@@ -542,7 +542,8 @@ PetscErrorCode SPHSetUp(SPH sph)
   sph->bs = 2 * sph->dim + 1 + (sph->has_solid ? 12 + sph->dim + sph->nhist : 0);
   PetscCallMPI(MPI_Type_contiguous((PetscMPIInt)sph->bs, MPIU_REAL, &sph->unit_state));
   PetscCallMPI(MPI_Type_commit(&sph->unit_state));
-  PetscCallMPI(MPI_Type_contiguous(SPH_DERIVED, MPIU_REAL, &sph->unit_derived));
+  sph->nderived = sph->has_solid ? SPH_DERIVED : SPH_DERIVED_FLUID;
+  PetscCallMPI(MPI_Type_contiguous((PetscMPIInt)sph->nderived, MPIU_REAL, &sph->unit_derived));
   PetscCallMPI(MPI_Type_commit(&sph->unit_derived));
   PetscCallMPI(MPI_Type_contiguous(9, MPIU_REAL, &sph->unit_grad));
   PetscCallMPI(MPI_Type_commit(&sph->unit_grad));

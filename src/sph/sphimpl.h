@@ -119,8 +119,10 @@ typedef struct {
   std::vector<uint64_t> split;     /* size+1 splitters: rank r owns keys [split[r], split[r+1]) */
 } SPHPartition;
 
-/* Per-stage derived particle quantities, owned + ghost, stride SPH_DERIVED. */
-#define SPH_DERIVED 12 /* p, rho, c, veff(3), stress seen by neighbours (6) */
+/* Per-stage derived particle quantities, owned + ghost, stride sph->nderived: SPH_DERIVED where
+   the case has solids, SPH_DERIVED_FLUID (no stress) where it has none. */
+#define SPH_DERIVED       12 /* p, rho, c, veff(3), stress seen by neighbours (6) */
+#define SPH_DERIVED_FLUID 6  /* p, rho, c, veff(3) */
 /* Offsets in a state block of a solid case (include/gsphmaterial.h):
    [x(dim) v(dim) rho | stress(6) strain(6) displacement(dim) | history(nhist)] */
 #define SPH_SOFF(dim) (2 * (dim) + 1)
@@ -139,6 +141,7 @@ struct _p_SPH {
   PetscReal friction_length;  /* ... its relaxation slip length, in smoothing lengths [-] */
   PetscReal friction_rest;    /* ... and its relaxation time at rest, in acoustic times h/c [-] */
   PetscBool friction_init;    /* a drift pass that stores the normal stress itself, not its rate (SPHFrictionInitialise_Private) */
+  PetscInt  nderived;         /* values a particle in D: SPH_DERIVED with solids, else SPH_DERIVED_FLUID */
   PetscInt  has_solid;        /* the state carries [stress(6) strain(6) displacement(dim) history(nhist)] after rho */
   PetscInt  nhist;            /* length of the history block: the longest of the case's solid models' */
   std::vector<std::pair<std::string, PetscInt>> extra_outputs; /* output fields the models add (name, components) */
@@ -228,7 +231,7 @@ struct _p_SPH {
   MPI_Datatype unit_state, unit_derived, unit_grad;
   std::vector<PetscReal> Ug;  /* (nown+nghost)*9: solids' displacement gradient, for the hourglass control */
   std::vector<PetscReal> X;   /* (nown+nghost)*bs: state at the current stage */
-  std::vector<PetscReal> D;   /* (nown+nghost)*SPH_DERIVED */
+  std::vector<PetscReal> D;   /* (nown+nghost)*nderived */
   std::vector<PetscReal> Q;   /* (nown+nghost)*16: packed neighbour data of the pair loop */
   std::vector<PetscReal> M, H;/* mass, h, owned + ghost */
   std::vector<PetscInt>  B;   /* body, owned + ghost */

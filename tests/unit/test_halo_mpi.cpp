@@ -70,11 +70,11 @@ PetscErrorCode Gather(SPH sph, Gathered &G)
   {
     std::vector<int> cntd(size), offd(size);
     for (int r = 0; r < size; r++) {
-      cntd[r] = cnt[r] * SPH_DERIVED;
-      offd[r] = G.off[r] * SPH_DERIVED;
+      cntd[r] = cnt[r] * sph->nderived;
+      offd[r] = G.off[r] * sph->nderived;
     }
-    G.D.resize((size_t)G.N * SPH_DERIVED);
-    PetscCallMPI(MPI_Allgatherv(sph->D.data(), n * SPH_DERIVED, MPIU_REAL, G.D.data(), cntd.data(), offd.data(), MPIU_REAL, comm));
+    G.D.resize((size_t)G.N * sph->nderived);
+    PetscCallMPI(MPI_Allgatherv(sph->D.data(), n * sph->nderived, MPIU_REAL, G.D.data(), cntd.data(), offd.data(), MPIU_REAL, comm));
   }
   PetscCallMPI(MPI_Allgatherv(sph->H.data(), n, MPIU_REAL, G.H.data(), cnt.data(), G.off.data(), MPIU_REAL, comm));
   PetscCallMPI(MPI_Allgatherv(sph->M.data(), n, MPIU_REAL, G.M.data(), cnt.data(), G.off.data(), MPIU_REAL, comm));
@@ -124,7 +124,7 @@ PetscInt CheckHalo(SPH sph, const Gathered &G, const char *when)
     glob[g]          = k;
     bool same        = G.owner[k] != rank && G.H[k] == H[g] && G.M[k] == sph->M[g] && G.B[k] == sph->B[g];
     for (PetscInt c = 0; c < bs; c++) same = same && G.X[k * bs + c] == X[g * bs + c];
-    for (PetscInt c = 0; c < SPH_DERIVED; c++) same = same && G.D[k * SPH_DERIVED + c] == sph->D[g * SPH_DERIVED + c];
+    for (PetscInt c = 0; c < sph->nderived; c++) same = same && G.D[k * sph->nderived + c] == sph->D[g * sph->nderived + c];
     if (!same) {
       if (bad < kMaxReports) ADD_FAILURE() << when << ": rank " << rank << " ghost " << g - n << " (particle id " << G.id[k] << ", owner " << G.owner[k] << ") differs from its owner's copy";
       bad++;
