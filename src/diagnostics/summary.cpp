@@ -51,7 +51,7 @@ static PetscErrorCode SPHMemoryBreakdown(SPH sph, std::vector<std::pair<const ch
           {"cell_grid", cap(sph->cell_off) + cap(sph->cell_idx) + cap(sph->tmpi) + cap(sph->keys)},
           {"skin_positions_X0", cap(sph->X0)},
           {"solid_extras", cap(sph->Ug) + cap(sph->Gv)},
-          {"verlet_rates", verlet ? (PetscReal)sizeof(PetscReal) * (sph->bs + sph->dim) * n : 0.0}}; /* F_d the state's layout, F dv/dt alone */
+          {"verlet_rates", verlet ? (PetscReal)sizeof(PetscReal) * (sph->bs - sph->dim) * n : 0.0}}; /* F_d from the density on (bs - 2 dim), F dv/dt alone (dim) */
   std::vector<PetscReal> loc(rows.size()), glob(rows.size());
   for (size_t k = 0; k < rows.size(); k++) loc[k] = rows[k].second;
   PetscCall(MPIU_Allreduce(loc.data(), glob.data(), (PetscMPIInt)rows.size(), MPIU_REAL, MPIU_SUM, PetscObjectComm((PetscObject)sph)));

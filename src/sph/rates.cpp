@@ -140,17 +140,26 @@ static inline void ClearRates(const PetscReal *qi, const SPHBodyParams *bi, Pets
     for (PetscInt d = 0; d < DIM; d++) fi[d] = 0.0;
     return;
   }
+  if (PHASE == SPH_RATES_DRIFT) { /* the drift's rates start at the density (RateLayout) */
+    for (PetscInt k = 2 * DIM; k < bs; k++) fi[k] = 0.0;
+    return;
+  }
   for (PetscInt d = 0; d < DIM; d++) fi[d] = bi->rigid ? 0.0 : qi[Q_V + d];
   for (PetscInt d = DIM; d < bs; d++) fi[d] = 0.0;
 }
 
-/* Where a phase writes particle i's rates: the whole state's layout (stride bs, dv/dt at DIM), or
-   for the Verlet kick, which needs only the accelerations, dim values a particle (dv/dt at 0): the
-   kick's rate Vec is then dim/bs of the state (160 B a particle less in 3D soil). */
+/* Where a phase writes particle i's rates: the whole state's layout (stride bs, dv/dt at DIM); for
+   the Verlet kick, which needs only the accelerations, dim values a particle (dv/dt at 0): the
+   kick's rates are dim/bs of the state (160 B a particle less in 3D soil); for the Verlet drift,
+   whose position rate is the velocity itself (src/sph/verlet.cpp drifts x with the state's v), the
+   entries from the density on, bs - 2 dim a particle. Row() is indexed by the state's entry: the
+   drift's buffer F has 2 dim values of lead before it, so that F + i stride - 2 dim stays inside. */
 template <int DIM, int PHASE>
 struct RateLayout {
-  static constexpr PetscInt kVel = PHASE == SPH_RATES_KICK ? 0 : DIM;
-  static PetscInt           Stride(PetscInt bs) { return PHASE == SPH_RATES_KICK ? DIM : bs; }
+  static constexpr PetscInt kVel  = PHASE == SPH_RATES_KICK ? 0 : DIM;
+  static constexpr PetscInt kBase = PHASE == SPH_RATES_DRIFT ? 2 * DIM : 0; /* the first state entry a row holds */
+  static PetscInt           Stride(PetscInt bs) { return PHASE == SPH_RATES_KICK ? DIM : bs - kBase; }
+  static PetscReal         *Row(PetscReal *F, PetscInt i, PetscInt bs) { return F + (size_t)i * Stride(bs) - kBase; }
 };
 
 /* The reaction on the walls (src/boundary/rigid.cpp): a wall pair's contribution a_ij to dv_i/dt
@@ -248,7 +257,7 @@ struct FluidPass {
   {
     L.qi = Q + (size_t)i * Q_BASE;
     L.bi = &bp[B[i]];
-    ClearRates<DIM, PHASE>(L.qi, L.bi, bs, F + (size_t)i * RateLayout<DIM, PHASE>::Stride(bs));
+    ClearRates<DIM, PHASE>(L.qi, L.bi, bs, RateLayout<DIM, PHASE>::Row(F, i, bs));
     if (L.bi->kind != SPH_BODY_FLUID) return false;
     L.rhoi   = L.qi[Q_RHO];
     L.pri    = L.qi[Q_PR];
@@ -307,7 +316,7 @@ struct FluidPass {
   }
   PetscReal finish(PetscInt i, Local &L) const
   {
-    PetscReal *fi = F + (size_t)i * RateLayout<DIM, PHASE>::Stride(bs), a2 = 0;
+    PetscReal *fi = RateLayout<DIM, PHASE>::Row(F, i, bs), a2 = 0;
     if (PHASE == SPH_RATES_ALL || PHASE == SPH_RATES_KICK) {
       a2 = StoreAcceleration<DIM>(L.acc, g, damp, L.qi + Q_V, fi + RateLayout<DIM, PHASE>::kVel);
       if (react.Wants(i)) react.Finish(L.R, i, L.qi[Q_M]);
@@ -460,7 +469,7 @@ struct SolidPass {
     L.qi = Q + (size_t)i * lay.stride;
     L.ui = X + (size_t)i * bs;
     L.bi = &bp[B[i]];
-    PetscReal *fi = F + (size_t)i * RateLayout<DIM, PHASE>::Stride(bs);
+    PetscReal *fi = RateLayout<DIM, PHASE>::Row(F, i, bs);
     ClearRates<DIM, PHASE>(L.qi, L.bi, bs, fi);
     if (PHASE != SPH_RATES_KICK)
       for (PetscInt d = 0; d < DIM; d++) fi[SPH_UOFF(DIM) + d] = L.qi[Q_V + d]; /* displacement */
@@ -689,7 +698,7 @@ struct SolidPass {
   }
   PetscReal finish(PetscInt i, Local &L) const
   {
-    PetscReal *fi = F + (size_t)i * RateLayout<DIM, PHASE>::Stride(bs), a2 = 0;
+    PetscReal *fi = RateLayout<DIM, PHASE>::Row(F, i, bs), a2 = 0;
     if constexpr (FRIC) {
       if (L.fr.ws > 0) Friction(i, L, fi);
       else if (PHASE != SPH_RATES_KICK && L.bi->kind == SPH_BODY_SOLID) /* off the walls: relaxes to 0 */
@@ -814,9 +823,10 @@ static void DisplacementGradient(SPH sph)
 
 /* The rates of one phase at the owned state u: refreshes the ghosts and the derived quantities,
    then runs the pair loop. SPH_RATES_ALL fills every rate (the right-hand side of the TS types of
-   PETSc) in the state's layout; SPH_RATES_DRIFT only the rates of position, density and the solid
-   state, in the same layout, the other entries zero; SPH_RATES_KICK only the accelerations, dim
-   values a particle (the two halves of TSSPHVERLET, src/sph/verlet.cpp; RateLayout). */
+   PETSc) in the state's layout; SPH_RATES_DRIFT only the rates of density and the solid state,
+   bs - 2 dim values a particle after a lead of 2 dim (f points past the lead); SPH_RATES_KICK only
+   the accelerations, dim values a particle (the two halves of TSSPHVERLET, src/sph/verlet.cpp;
+   RateLayout). */
 PetscErrorCode SPHComputeRates_Private(SPH sph, PetscReal t, const PetscReal *u, PetscReal *f, PetscInt phase)
 {
   PetscFunctionBegin;

@@ -345,15 +345,16 @@ static PetscBool SPHEndReached(SPH sph) { return (PetscBool)(sph->time >= sph->e
    interface's own, not 0, which would let a block that friction holds slide until it has relaxed. */
 static PetscErrorCode SPHFrictionInitialise(SPH sph, Vec U)
 {
-  std::vector<PetscReal> f((size_t)sph->nown * sph->bs);
+  const PetscInt         lead = 2 * sph->dim, nd = sph->bs - lead; /* the drift's layout (src/sph/rates.cpp, RateLayout) */
+  std::vector<PetscReal> f(lead + (size_t)sph->nown * nd);
   PetscScalar           *u;
 
   PetscFunctionBegin;
   PetscCall(VecGetArray(U, &u));
   sph->friction_init = PETSC_TRUE;
-  PetscCall(SPHComputeRates_Private(sph, sph->time, u, f.data(), SPH_RATES_DRIFT));
+  PetscCall(SPHComputeRates_Private(sph, sph->time, u, f.data() + lead, SPH_RATES_DRIFT));
   sph->friction_init = PETSC_FALSE;
-  for (PetscInt p = 0; p < sph->nown; p++) u[(size_t)p * sph->bs + sph->friction_slot] = f[(size_t)p * sph->bs + sph->friction_slot];
+  for (PetscInt p = 0; p < sph->nown; p++) u[(size_t)p * sph->bs + sph->friction_slot] = f[lead + (size_t)p * nd + sph->friction_slot - lead];
   PetscCall(VecRestoreArray(U, &u));
   PetscFunctionReturn(0);
 }

@@ -29,9 +29,12 @@
 #include <petsc/private/tsimpl.h>
 
 typedef struct {
-  Vec       F;    /* kick rates */
-  Vec       Fd;   /* drift rates, kept from the end of the previous step */
-  PetscBool fsal; /* Fd belongs to the current particles and state */
+  Vec        F;     /* kick rates */
+  PetscReal *fd;    /* drift rates, kept from the end of the previous step: the entries from the
+                       density on, bs - 2 dim a particle, after a lead of 2 dim (RateLayout,
+                       src/sph/rates.cpp); the position's rate is the state's own velocity */
+  size_t     fdcap; /* values allocated at fd */
+  PetscBool  fsal;  /* fd belongs to the current particles and state */
 } TS_SPHVerlet;
 
 static PetscErrorCode TSSPHVerletReturn(SPH sph, Vec U)
@@ -64,49 +67,48 @@ static PetscErrorCode TSSPHVerletKick(SPH sph, Vec U, PetscReal dt, Vec F)
   PetscFunctionReturn(0);
 }
 
-/* U += a F over the owned state, threaded (VecAXPY is serial BLAS: 3% of a 2D soil step on the
-   main thread while the other waited); element by element, the same arithmetic as daxpy. */
-static PetscErrorCode TSSPHVerletAXPY(Vec U, PetscReal a, Vec F)
+/* Half a drift, threaded: of the positions (x: dx = dt/2 v, the state's velocity) and/or of the
+   other drifted entries (density, solid state) with the drift rates fd (their rows, past the lead). */
+static PetscErrorCode TSSPHVerletHalfDrift(SPH sph, Vec U, PetscReal dt, PetscBool x, const PetscReal *fd)
 {
-  PetscScalar       *u;
-  const PetscScalar *f;
-  PetscInt           n;
-
-  PetscFunctionBegin;
-  PetscCall(VecGetLocalSize(U, &n));
-  PetscCall(VecGetArray(U, &u));
-  PetscCall(VecGetArrayRead(F, &f));
-#pragma omp parallel for schedule(static)
-  for (PetscInt k = 0; k < n; k++) u[k] += a * f[k];
-  PetscCall(VecRestoreArrayRead(F, &f));
-  PetscCall(VecRestoreArray(U, &u));
-  PetscCall(PetscLogFlops(2.0 * n));
-  PetscFunctionReturn(0);
-}
-
-/* Half a drift of the positions alone (F = NULL: dx = dt/2 v) or of the other drifted entries
-   (density, solid state) with the rates F. */
-static PetscErrorCode TSSPHVerletHalfDrift(SPH sph, Vec U, PetscReal dt, Vec F)
-{
-  PetscScalar       *u;
-  const PetscScalar *f = NULL;
-  const PetscInt     dim = sph->dim, bs = sph->bs, n = sph->nown;
-  const PetscInt    *B = sph->B.data();
+  PetscScalar    *u;
+  const PetscInt  dim = sph->dim, bs = sph->bs, n = sph->nown, nd = bs - 2 * dim;
+  const PetscInt *B = sph->B.data();
 
   PetscFunctionBegin;
   PetscCall(VecGetArray(U, &u));
-  if (F) PetscCall(VecGetArrayRead(F, &f));
 #pragma omp parallel for schedule(static)
   for (PetscInt p = 0; p < n; p++) {
     PetscScalar *up = u + (size_t)p * bs;
-    if (!f) {
-      if (!sph->bparams[B[p]].rigid) /* moving walls are placed by their motion law */
-        for (PetscInt d = 0; d < dim; d++) up[d] += 0.5 * dt * up[dim + d];
-    } else
-      for (PetscInt k = 2 * dim; k < bs; k++) up[k] += 0.5 * dt * f[(size_t)p * bs + k];
+    if (x && !sph->bparams[B[p]].rigid) /* moving walls are placed by their motion law */
+      for (PetscInt d = 0; d < dim; d++) up[d] += 0.5 * dt * up[dim + d];
+    if (fd)
+      for (PetscInt k = 0; k < nd; k++) up[2 * dim + k] += 0.5 * dt * fd[(size_t)p * nd + k];
   }
-  if (F) PetscCall(VecRestoreArrayRead(F, &f));
   PetscCall(VecRestoreArray(U, &u));
+  PetscCall(PetscLogFlops(2.0 * n * (dim + (fd ? nd : 0))));
+  PetscFunctionReturn(0);
+}
+
+/* The drift rates at U into vt->fd, allocated (grown only) for the current particles. */
+static PetscErrorCode TSSPHVerletDriftRates(SPH sph, TS_SPHVerlet *vt, PetscReal t, Vec U)
+{
+  const PetscInt     lead = 2 * sph->dim;
+  const size_t       need = lead + (size_t)sph->nown * (sph->bs - lead);
+  const PetscScalar *u;
+  PetscInt           nloc;
+
+  PetscFunctionBegin;
+  PetscCall(VecGetLocalSize(U, &nloc));
+  PetscCheck(nloc == sph->nown * sph->bs, PETSC_COMM_SELF, PETSC_ERR_PLIB, "TS state has %" PetscInt_FMT " entries, expected %" PetscInt_FMT, nloc, sph->nown * sph->bs);
+  if (vt->fdcap < need) {
+    PetscCall(PetscFree(vt->fd));
+    PetscCall(PetscMalloc1(need, &vt->fd));
+    vt->fdcap = need;
+  }
+  PetscCall(VecGetArrayRead(U, &u));
+  PetscCall(SPHComputeRates_Private(sph, t, u, vt->fd + lead, SPH_RATES_DRIFT));
+  PetscCall(VecRestoreArrayRead(U, &u));
   PetscFunctionReturn(0);
 }
 
@@ -136,18 +138,18 @@ static PetscErrorCode TSStep_SPHVerlet(TS ts)
   PetscCall(TSGetRHSFunction(ts, NULL, &fn, &ctx));
   PetscCheck(fn == SPHRHSFunction_Private && ctx, PetscObjectComm((PetscObject)ts), PETSC_ERR_ARG_WRONGSTATE, "-ts_type %s is GSPH's own integrator: it runs only inside an SPH solver", TSSPHVERLET);
   sph = (SPH)ctx;
-  if (!vt->fsal) PetscCall(SPHComputeRatesVec_Private(sph, t, U, vt->Fd, SPH_RATES_DRIFT));
+  if (!vt->fsal) PetscCall(TSSPHVerletDriftRates(sph, vt, t, U));
   PetscCall(TSPreStage(ts, t));
-  PetscCall(TSSPHVerletAXPY(U, 0.5 * dt, vt->Fd));
+  PetscCall(TSSPHVerletHalfDrift(sph, U, dt, PETSC_TRUE, vt->fd + 2 * sph->dim)); /* Q^{n+1/2} = Q^n + dt/2 D */
   PetscCall(TSSPHVerletPlace(sph, U, t, t + 0.5 * dt));
   PetscCall(TSSPHVerletReturn(sph, U));
   PetscCall(SPHComputeRatesVec_Private(sph, t + 0.5 * dt, U, vt->F, SPH_RATES_KICK));
   PetscCall(TSSPHVerletKick(sph, U, dt, vt->F));
   PetscCall(SPHRigidKick_Private(sph, dt)); /* free walls: Newton-Euler with this kick's reaction */
-  PetscCall(TSSPHVerletHalfDrift(sph, U, dt, NULL)); /* x^{n+1} = x^{n+1/2} + dt/2 v^{n+1}: exact */
+  PetscCall(TSSPHVerletHalfDrift(sph, U, dt, PETSC_TRUE, NULL)); /* x^{n+1} = x^{n+1/2} + dt/2 v^{n+1}: exact */
   PetscCall(TSSPHVerletPlace(sph, U, t + 0.5 * dt, t + dt));
-  PetscCall(SPHComputeRatesVec_Private(sph, t + dt, U, vt->Fd, SPH_RATES_DRIFT));
-  PetscCall(TSSPHVerletHalfDrift(sph, U, dt, vt->Fd)); /* the rest of Q with the rates at x^{n+1}, v^{n+1} */
+  PetscCall(TSSPHVerletDriftRates(sph, vt, t + dt, U));
+  PetscCall(TSSPHVerletHalfDrift(sph, U, dt, PETSC_FALSE, vt->fd + 2 * sph->dim)); /* the rest of Q with the rates at x^{n+1}, v^{n+1} */
   PetscCall(TSSPHVerletReturn(sph, U));
   PetscCall(TSPostStage(ts, t + dt, 0, &U));
   vt->fsal = PETSC_TRUE;
@@ -177,7 +179,6 @@ static PetscErrorCode TSSetUp_SPHVerlet(TS ts)
   PetscCall(TSGetRHSFunction(ts, NULL, &fn, &ctx));
   PetscCheck(fn == SPHRHSFunction_Private && ctx, PetscObjectComm((PetscObject)ts), PETSC_ERR_ARG_WRONGSTATE, "-ts_type %s is GSPH's own integrator: it runs only inside an SPH solver", TSSPHVERLET);
   PetscCall(SPHCreateKickRates_Private((SPH)ctx, &vt->F));
-  PetscCall(VecDuplicate(ts->vec_sol, &vt->Fd));
   vt->fsal = PETSC_FALSE;
   PetscFunctionReturn(0);
 }
@@ -188,8 +189,9 @@ static PetscErrorCode TSReset_SPHVerlet(TS ts)
 
   PetscFunctionBegin;
   PetscCall(VecDestroy(&vt->F));
-  PetscCall(VecDestroy(&vt->Fd));
-  vt->fsal = PETSC_FALSE;
+  PetscCall(PetscFree(vt->fd));
+  vt->fdcap = 0;
+  vt->fsal  = PETSC_FALSE;
   PetscFunctionReturn(0);
 }
 
