@@ -12,6 +12,7 @@
 #include <cstdio>
 #include <cstring>
 #include <vector>
+#include <algorithm>
 #include <sys/resource.h>
 
 /* Where the bytes go (performance.memory): the solver's arrays by their capacity, the swarm's
@@ -44,7 +45,7 @@ static PetscErrorCode SPHMemoryBreakdown(SPH sph, std::vector<std::pair<const ch
           {"swarm_other_fields", sw_other},
           {"stage_state_X", cap(sph->X)},
           {"derived_D", cap(sph->D)},
-          {"pair_records_Q", cap(sph->Q)},
+          {"pair_records_Q", (PetscReal)sizeof(PetscReal) * std::max(sph->qcap_peak, sph->Q.capacity())}, /* an output releases Q */
           {"mass_h_body", cap(sph->M) + cap(sph->H) + cap(sph->B)},
           {"neighbour_lists", cap(sph->nbr_off) + cap(sph->nbr_idx)},
           {"wall_sublists", cap(sph->nbr_woff) + cap(sph->nbr_widx)},

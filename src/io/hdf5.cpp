@@ -35,10 +35,13 @@ static PetscErrorCode ViewField(SPH sph, PetscViewer viewer, const char field[],
   PetscFunctionBegin;
   PetscCall(SPHGetParticleField(sph, field, &np, &bs, &v));
   PetscCheck(np == n && bs <= nc, PETSC_COMM_SELF, PETSC_ERR_PLIB, "field %s: %" PetscInt_FMT " particles of %" PetscInt_FMT " components, expected %" PetscInt_FMT " of at most %d", field, np, bs, n, nc);
-  buf.assign((size_t)n * nc, 0.0);
-  for (PetscInt p = 0; p < n; p++)
-    for (PetscInt c = 0; c < bs; c++) buf[(size_t)p * nc + c] = v[p * bs + c];
-  PetscCall(VecCreateMPIWithArray(comm, nc, n * nc, PETSC_DECIDE, buf.data(), &x));
+  if (bs < nc) { /* padded to nc components */
+    buf.assign((size_t)n * nc, 0.0);
+    for (PetscInt p = 0; p < n; p++)
+      for (PetscInt c = 0; c < bs; c++) buf[(size_t)p * nc + c] = v[p * bs + c];
+  }
+  /* as it is where it has nc components: VecView only reads the array, so no copy */
+  PetscCall(VecCreateMPIWithArray(comm, nc, n * nc, PETSC_DECIDE, bs < nc ? buf.data() : const_cast<PetscScalar *>(v), &x));
   PetscCall(PetscObjectSetName((PetscObject)x, name));
   PetscCall(VecView(x, viewer));
   PetscCall(VecDestroy(&x));
@@ -46,12 +49,12 @@ static PetscErrorCode ViewField(SPH sph, PetscViewer viewer, const char field[],
     /* a symmetric tensor also as its full 3 x 3 matrix, row by row, for XDMF's Tensor type: the XDMF
        readers expand XDMF's own Tensor6 as (xx, xy, xz, yy, yz, zz), not GSPH's Voigt order */
     static const int full[9] = {0, 3, 5, 3, 1, 4, 5, 4, 2}; /* xx xy xz / yx yy yz / zx zy zz from xx yy zz xy yz xz */
-    std::vector<PetscScalar> t((size_t)n * 9);
-    char                     tname[160];
+    char tname[160];
+    buf.resize((size_t)n * 9); /* from the field itself: buf holds no copy of it */
     for (PetscInt p = 0; p < n; p++)
-      for (int c = 0; c < 9; c++) t[(size_t)p * 9 + c] = buf[(size_t)p * 6 + full[c]];
+      for (int c = 0; c < 9; c++) buf[(size_t)p * 9 + c] = full[c] < bs ? v[(size_t)p * bs + full[c]] : 0.0;
     PetscCall(PetscSNPrintf(tname, sizeof(tname), "%s_tensor", name));
-    PetscCall(VecCreateMPIWithArray(comm, 9, n * 9, PETSC_DECIDE, t.data(), &x));
+    PetscCall(VecCreateMPIWithArray(comm, 9, n * 9, PETSC_DECIDE, buf.data(), &x));
     PetscCall(PetscObjectSetName((PetscObject)x, tname));
     PetscCall(VecView(x, viewer));
     PetscCall(VecDestroy(&x));

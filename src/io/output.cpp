@@ -181,8 +181,12 @@ PetscErrorCode SPHWriteOutput(SPH sph)
   PetscCall(SPHPrepareStep_Private(sph));
   PetscCall(SPHHistoryRecord_Private(sph));
   sph->output_times.push_back(sph->time);
+  /* The pair records are packed afresh by every rate evaluation: released for the writers'
+     buffers (the run's peak of memory would otherwise be an output step's). */
+  std::vector<PetscReal>().swap(sph->Q);
   if (sph->output_vtk) PetscCall(SPHOutputVTK_Private(sph));
   if (sph->output_hdf5) PetscCall(SPHOutputHDF5_Private(sph));
+  std::vector<PetscReal>().swap(sph->fieldbuf); /* the fields' copies are not kept between outputs (SPHGetParticleField's data is void after an output) */
   sph->output_count++;
   PetscCall(PetscLogEventEnd(SPH_Output, 0, 0, 0, 0));
   PetscFunctionReturn(0);

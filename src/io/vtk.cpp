@@ -47,12 +47,21 @@ static PetscErrorCode PutFieldBlock(SPH sph, FILE *fp, const char name[], PetscI
   PetscFunctionBegin;
   PetscCall(SPHGetParticleField(sph, name, &np, &bs, &v));
   PetscCheck(np == n && bs <= nc, PETSC_COMM_SELF, PETSC_ERR_PLIB, "field %s: %" PetscInt_FMT " particles of %" PetscInt_FMT " components, expected %" PetscInt_FMT " of at most %d", name, np, bs, n, nc);
-  buf.assign((size_t)n * nc, 0.0);
-  for (PetscInt p = 0; p < n; p++)
-    for (PetscInt c = 0; c < bs; c++) buf[(size_t)p * nc + c] = (double)v[p * bs + c];
-  const uint64_t nbytes = (uint64_t)buf.size() * sizeof(double);
+  const uint64_t nbytes = (uint64_t)n * nc * sizeof(double);
   Put(fp, &nbytes, sizeof(nbytes), 1, err);
-  Put(fp, buf.data(), sizeof(double), buf.size(), err);
+  if (bs == nc) { /* as it is: no copy */
+    Put(fp, v, sizeof(double), (size_t)n * nc, err);
+    PetscFunctionReturn(0);
+  }
+  /* padded to nc components, through a buffer of a block of particles (not a copy of the field) */
+  const PetscInt block = 8192;
+  buf.resize((size_t)block * nc);
+  for (PetscInt p0 = 0; p0 < n; p0 += block) {
+    const PetscInt p1 = PetscMin(n, p0 + block);
+    for (PetscInt p = p0; p < p1; p++)
+      for (PetscInt c = 0; c < nc; c++) buf[(size_t)(p - p0) * nc + c] = c < bs ? (double)v[p * bs + c] : 0.0;
+    Put(fp, buf.data(), sizeof(double), (size_t)(p1 - p0) * nc, err);
+  }
   PetscFunctionReturn(0);
 }
 

@@ -22,6 +22,7 @@
 #include "../material/models.h"
 #include <omp.h>
 #include <type_traits>
+#include <algorithm>
 
 /* What a particle's neighbours read of it, packed in one record so the pair loop streams one
    array: x(3) v(3) rho p/rho^2 c h m v_eff(3) kind, friction flag (128 bytes); solid cases add the stress over
@@ -78,6 +79,7 @@ static void PackNeighbourData(SPH sph, const RecordLayout &lay)
   /* grown only: the kick's record is longer than the drift's where artificial stress or hourglass
      control is on, and a resize back up would zero the tail, serially, at every phase */
   if (sph->Q.size() < (size_t)nt * stride) sph->Q.resize((size_t)nt * stride);
+  sph->qcap_peak = std::max(sph->qcap_peak, sph->Q.capacity());
   PetscReal *Q = sph->Q.data();
 
 #pragma omp parallel for schedule(static, 256) /* chunks: solids (artificial stress) and walls cost differently, and Morton order groups them */

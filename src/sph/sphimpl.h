@@ -232,7 +232,8 @@ struct _p_SPH {
   std::vector<PetscReal> Ug;  /* (nown+nghost)*9: solids' displacement gradient, for the hourglass control */
   std::vector<PetscReal> X;   /* (nown+nghost)*bs: state at the current stage */
   std::vector<PetscReal> D;   /* (nown+nghost)*nderived */
-  std::vector<PetscReal> Q;   /* (nown+nghost)*16: packed neighbour data of the pair loop */
+  std::vector<PetscReal> Q;   /* (nown+nghost)*16: packed neighbour data of the pair loop (released by an output) */
+  size_t                 qcap_peak; /* the largest capacity Q had (the memory summary) */
   std::vector<PetscReal> M, H;/* mass, h, owned + ghost */
   std::vector<PetscInt>  B;   /* body, owned + ghost */
   std::vector<PetscInt>  nbr_off, nbr_idx; /* CSR neighbour lists of owned particles (indices into X) */
