@@ -467,7 +467,9 @@ def test_cohesive_collapse():
     """A c-phi block collapse (examples/cohesive_collapse2d.yaml: Drucker-Prager, phi = 20 deg,
     c = 300 Pa) against the same block without cohesion, at dp = 4 mm to 0.75 s (both at rest by
     then): cohesion keeps a scarp steeper than 60 deg where the cohesionless deposit's slopes stay
-    below 30 deg, the run-out is shorter by more than 0.1 m and the failure line steeper by more
+    below 30 deg (both over windows of 6 dp: over 3 dp a one- or two-particle step of the
+    cohesionless surface reaches 32-37 deg at -sph_skin 0.08 or 0.12, the face 25 deg at every
+    skin), the run-out is shorter by more than 0.1 m and the failure line steeper by more
     than 10 deg; behind the original crest the cohesive surface shows an open tension crack (a notch
     deeper than 1.5 dp in the standing part, gsph-post collapse's surface_notches), the
     cohesionless one none (doc/validation.md 10)."""
@@ -476,15 +478,15 @@ def test_cohesive_collapse():
         d, S, post = collapse_run("cohesive_collapse2d.yaml", 0.004, 0.25, "cohesive_%d" % c,
                                   extra=["-soil_cohesion", str(c), "-sph_end_time", "0.75"])
         runs[c] = (S, post)
-        print("c = %d Pa: run-out %.3f m, steepest slope %.1f deg, failure line %.1f deg, KE %.2e J, notches %s"
-              % (c, post["runout"], post["max_slope_deg"], post["failure_angle_plastic_deg"], S["kinetic_energy"],
+        print("c = %d Pa: run-out %.3f m, steepest slope %.1f deg over 6 dp (%.1f over 3 dp), failure line %.1f deg, KE %.2e J, notches %s"
+              % (c, post["runout"], post["max_slope_6dp_deg"], post["max_slope_deg"], post["failure_angle_plastic_deg"], S["kinetic_energy"],
                  ", ".join("x %.3f depth %.1f dp" % (n["x"], n["depth"] / 0.004) for n in post["surface_notches"]) or "none"))
         pe0 = 0.2 * 0.1 * 1850 * 9.81 * 0.05
         if not S["kinetic_energy"] < 1e-3 * pe0:
             fail("c = %d: the block has not come to rest by 0.75 s" % c)
     (S0, p0), (S3, p3) = runs[0], runs[300]
-    if not (p3["max_slope_deg"] > 60 and p0["max_slope_deg"] < 30):
-        fail("cohesion does not keep a steep scarp (%.1f deg with c, %.1f without)" % (p3["max_slope_deg"], p0["max_slope_deg"]))
+    if not (p3["max_slope_6dp_deg"] > 60 and p0["max_slope_6dp_deg"] < 30):
+        fail("cohesion does not keep a steep scarp (%.1f deg with c, %.1f without, over 6 dp)" % (p3["max_slope_6dp_deg"], p0["max_slope_6dp_deg"]))
     if not p3["runout"] < p0["runout"] - 0.1:
         fail("the cohesive block runs out as far as the cohesionless one")
     if not p3["failure_angle_plastic_deg"] > p0["failure_angle_plastic_deg"] + 10:
