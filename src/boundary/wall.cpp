@@ -92,10 +92,9 @@ struct WallPass {
     const PetscReal     *vw = X + (size_t)i * bs + DIM; /* the wall particle's own velocity (a moving wall's, src/boundary/rigid.cpp) */
     if (L.sw > 0) {
       const PetscReal p = PetscMax(0.0, (L.sp + L.sg) / L.sw);
-      PetscReal       mean;
       if (nd == SPH_DERIVED) {
         for (PetscInt c = 0; c < 6; c++) Di[6 + c] = (L.ss[c] - (c < 3 ? L.sg : 0.0)) / L.sw;
-        mean = (Di[6] + Di[7] + Di[8]) / 3.0;
+        const PetscReal mean = (Di[6] + Di[7] + Di[8]) / 3.0;
         if (mean > 0)
           for (PetscInt c = 0; c < 3; c++) Di[6 + c] -= mean;
       }

@@ -73,12 +73,7 @@ static Packed PackCandidates(SPH sph, PetscInt nt, const std::vector<PetscInt> &
   return pk;
 }
 
-/* The pair test of both searches, r_ij < kappa h_ij + skin, over candidates jb..je (positions in
-   the counting sort) for owned particle i at xi with smoothing length hi; a wall particle (wi)
-   lists no wall. Count: the number listed, particle i itself included (it is always among its
-   candidates, at r = 0; a wall excludes itself as a wall), branch-free so that the loop
-   vectorises. Fill: appends the listed indices, i excluded, to out from cnt on, in candidate
-   order; writes one slot past the last listed (out has room: the candidates' count). */
+/* r^2 from xi to candidate jj */
 template <int DIM>
 static inline PetscReal Distance2(const PetscReal xi[], const PetscReal *x0, const PetscReal *x1, const PetscReal *x2, PetscInt jj)
 {
@@ -92,6 +87,12 @@ static inline PetscReal Distance2(const PetscReal xi[], const PetscReal *x0, con
   return r2;
 }
 
+/* The pair test of both searches, r_ij < kappa h_ij + skin, over candidates jb..je (positions in
+   the counting sort) for owned particle i at xi with smoothing length hi; a wall particle (wi)
+   lists no wall. Count: the number listed, particle i itself included (it is always among its
+   candidates, at r = 0; a wall excludes itself as a wall), branch-free so that the loop
+   vectorises. Fill: appends the listed indices, i excluded, to out from cnt on, in candidate
+   order; writes one slot past the last listed (out has room: the candidates' count). */
 template <int DIM>
 static inline PetscInt CountCandidates(const PetscReal xi[], PetscReal hi, PetscBool wi, PetscInt jb, PetscInt je, const Packed &pk, PetscReal hk, PetscReal skin)
 {
@@ -379,43 +380,43 @@ static PetscErrorCode BuildClasses(SPH sph, HClass cls[], PetscInt nc, PetscInt6
   for (PetscInt pass = 0; pass < 2; pass++) {
 #pragma omp parallel reduction(+ : cand, bad)
     {
-    std::vector<PetscInt> scratch;
+      std::vector<PetscInt> scratch;
 #pragma omp for schedule(dynamic, 256)
-    for (PetscInt i = 0; i < n; i++) {
-      const PetscReal *xi = X + (size_t)i * bs, hi = H[i];
-      const PetscBool  wi = (PetscBool)(sph->bparams[B[i]].kind == SPH_BODY_WALL);
-      PetscInt         cnt = 0;
-      for (PetscInt k = 0; k < nc; k++) {
-        const HClass   *c = &cls[k];
-        const PetscReal R = 0.5 * kappa * (H[i] + c->h) + skin + tol;
-        PetscInt        c0[3] = {0, 0, 0}, c1[3] = {0, 0, 0};
-        PetscBool       reach = (PetscBool)(c->n > 0);
-        for (PetscInt d = 0; d < dim && reach; d++) {
-          reach = (PetscBool)(xi[d] + R >= c->lo[d] && xi[d] - R <= c->hi[d]); /* the class's box is within reach */
-          c0[d] = CellIndex(xi[d] - R, c->lo[d], c->ics, c->ext[d]);
-          c1[d] = CellIndex(xi[d] + R, c->lo[d], c->ics, c->ext[d]);
-        }
-        if (!reach) continue;
-        for (PetscInt cz = c0[2]; cz <= c1[2]; cz++) {
-          const PetscReal dz  = dim == 3 ? LayerDistance(xi[2], c->lo[2], c->cs, cz, tol) : 0;
-          const PetscReal rz2 = R * R - dz * dz;
-          if (rz2 <= 0) continue;
-          for (PetscInt cy = c0[1]; cy <= c1[1]; cy++) {
-            const PetscReal dy  = LayerDistance(xi[1], c->lo[1], c->cs, cy, tol);
-            const PetscReal rx2 = rz2 - dy * dy;
-            if (rx2 <= 0) continue;
-            /* the part of the row the sphere reaches: contiguous in the counting sort */
-            const PetscReal rx  = PetscSqrtReal(rx2) + tol;
-            const PetscInt  cx0 = CellIndex(xi[0] - rx, c->lo[0], c->ics, c->ext[0]), cx1 = CellIndex(xi[0] + rx, c->lo[0], c->ics, c->ext[0]);
-            const PetscInt64 row = c->base + c->ext[0] * (cy + (PetscInt64)c->ext[1] * cz);
-            const PetscInt   jb = off[row + cx0], je = off[row + cx1 + 1];
-            if (!pass) cand += je - jb;
-            cnt = ScanRun(pass, dim, i, xi, hi, wi, jb, je, cnt, scratch, pk, hk, skin);
+      for (PetscInt i = 0; i < n; i++) {
+        const PetscReal *xi = X + (size_t)i * bs, hi = H[i];
+        const PetscBool  wi = (PetscBool)(sph->bparams[B[i]].kind == SPH_BODY_WALL);
+        PetscInt         cnt = 0;
+        for (PetscInt k = 0; k < nc; k++) {
+          const HClass   *c = &cls[k];
+          const PetscReal R = 0.5 * kappa * (H[i] + c->h) + skin + tol;
+          PetscInt        c0[3] = {0, 0, 0}, c1[3] = {0, 0, 0};
+          PetscBool       reach = (PetscBool)(c->n > 0);
+          for (PetscInt d = 0; d < dim && reach; d++) {
+            reach = (PetscBool)(xi[d] + R >= c->lo[d] && xi[d] - R <= c->hi[d]); /* the class's box is within reach */
+            c0[d] = CellIndex(xi[d] - R, c->lo[d], c->ics, c->ext[d]);
+            c1[d] = CellIndex(xi[d] + R, c->lo[d], c->ics, c->ext[d]);
+          }
+          if (!reach) continue;
+          for (PetscInt cz = c0[2]; cz <= c1[2]; cz++) {
+            const PetscReal dz  = dim == 3 ? LayerDistance(xi[2], c->lo[2], c->cs, cz, tol) : 0;
+            const PetscReal rz2 = R * R - dz * dz;
+            if (rz2 <= 0) continue;
+            for (PetscInt cy = c0[1]; cy <= c1[1]; cy++) {
+              const PetscReal dy  = LayerDistance(xi[1], c->lo[1], c->cs, cy, tol);
+              const PetscReal rx2 = rz2 - dy * dy;
+              if (rx2 <= 0) continue;
+              /* the part of the row the sphere reaches: contiguous in the counting sort */
+              const PetscReal rx  = PetscSqrtReal(rx2) + tol;
+              const PetscInt  cx0 = CellIndex(xi[0] - rx, c->lo[0], c->ics, c->ext[0]), cx1 = CellIndex(xi[0] + rx, c->lo[0], c->ics, c->ext[0]);
+              const PetscInt64 row = c->base + c->ext[0] * (cy + (PetscInt64)c->ext[1] * cz);
+              const PetscInt   jb = off[row + cx0], je = off[row + cx1 + 1];
+              if (!pass) cand += je - jb;
+              cnt = ScanRun(pass, dim, i, xi, hi, wi, jb, je, cnt, scratch, pk, hk, skin);
+            }
           }
         }
+        bad += ScanEnd(pass, i, wi, cnt, scratch, noff, nidx);
       }
-      bad += ScanEnd(pass, i, wi, cnt, scratch, noff, nidx);
-    }
     }
     if (!pass) ListsAllocate(n, noff, nidx);
   }

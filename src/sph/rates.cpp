@@ -133,8 +133,9 @@ static inline PetscReal StoreAcceleration(const PetscReal acc[], const PetscReal
   return a2;
 }
 
-/* Initial rates of particle i: dx/dt = v (not in the kick; not for a moving wall, which its motion
-   law places, src/boundary/rigid.cpp), every other rate zero. */
+/* Initial rates of particle i: dx/dt = v (not for a moving wall, which its motion law places,
+   src/boundary/rigid.cpp), every other rate zero; the kick's and the drift's rows hold no dx/dt
+   (RateLayout). */
 template <int DIM, int PHASE>
 static inline void ClearRates(const PetscReal *qi, const SPHBodyParams *bi, PetscInt bs, PetscReal *fi)
 {
@@ -154,14 +155,14 @@ static inline void ClearRates(const PetscReal *qi, const SPHBodyParams *bi, Pets
    the Verlet kick, which needs only the accelerations, dim values a particle (dv/dt at 0): the
    kick's rates are dim/bs of the state (160 B a particle less in 3D soil); for the Verlet drift,
    whose position rate is the velocity itself (src/sph/verlet.cpp drifts x with the state's v), the
-   entries from the density on, bs - 2 dim a particle. Row() is indexed by the state's entry: the
-   drift's buffer F has 2 dim values of lead before it, so that F + i stride - 2 dim stays inside. */
+   entries from the density on, bs - 2 dim a particle. Row() is indexed by the state's entry; the
+   drift's rows overlap by 2 dim (entry k >= 2 dim of row i at F[i (bs - 2 dim) + k]), so its
+   buffer holds 2 dim values more than n (bs - 2 dim). */
 template <int DIM, int PHASE>
 struct RateLayout {
-  static constexpr PetscInt kVel  = PHASE == SPH_RATES_KICK ? 0 : DIM;
-  static constexpr PetscInt kBase = PHASE == SPH_RATES_DRIFT ? 2 * DIM : 0; /* the first state entry a row holds */
-  static PetscInt           Stride(PetscInt bs) { return PHASE == SPH_RATES_KICK ? DIM : bs - kBase; }
-  static PetscReal         *Row(PetscReal *F, PetscInt i, PetscInt bs) { return F + (size_t)i * Stride(bs) - kBase; }
+  static constexpr PetscInt kVel = PHASE == SPH_RATES_KICK ? 0 : DIM;
+  static PetscInt           Stride(PetscInt bs) { return PHASE == SPH_RATES_KICK ? DIM : (PHASE == SPH_RATES_DRIFT ? bs - 2 * DIM : bs); }
+  static PetscReal         *Row(PetscReal *F, PetscInt i, PetscInt bs) { return F + (size_t)i * Stride(bs); }
 };
 
 /* The reaction on the walls (src/boundary/rigid.cpp): a wall pair's contribution a_ij to dv_i/dt
@@ -826,7 +827,7 @@ static void DisplacementGradient(SPH sph)
 /* The rates of one phase at the owned state u: refreshes the ghosts and the derived quantities,
    then runs the pair loop. SPH_RATES_ALL fills every rate (the right-hand side of the TS types of
    PETSc) in the state's layout; SPH_RATES_DRIFT only the rates of density and the solid state,
-   bs - 2 dim values a particle after a lead of 2 dim (f points past the lead); SPH_RATES_KICK only
+   bs - 2 dim values a particle, f of 2 dim + nown (bs - 2 dim) values; SPH_RATES_KICK only
    the accelerations, dim values a particle (the two halves of TSSPHVERLET, src/sph/verlet.cpp;
    RateLayout). */
 PetscErrorCode SPHComputeRates_Private(SPH sph, PetscReal t, const PetscReal *u, PetscReal *f, PetscInt phase)

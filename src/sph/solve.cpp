@@ -345,16 +345,16 @@ static PetscBool SPHEndReached(SPH sph) { return (PetscBool)(sph->time >= sph->e
    interface's own, not 0, which would let a block that friction holds slide until it has relaxed. */
 static PetscErrorCode SPHFrictionInitialise(SPH sph, Vec U)
 {
-  const PetscInt         lead = 2 * sph->dim, nd = sph->bs - lead; /* the drift's layout (src/sph/rates.cpp, RateLayout) */
-  std::vector<PetscReal> f(lead + (size_t)sph->nown * nd);
+  const PetscInt         nd = sph->bs - 2 * sph->dim; /* the drift's layout (src/sph/rates.cpp, RateLayout) */
+  std::vector<PetscReal> f(2 * sph->dim + (size_t)sph->nown * nd);
   PetscScalar           *u;
 
   PetscFunctionBegin;
   PetscCall(VecGetArray(U, &u));
   sph->friction_init = PETSC_TRUE;
-  PetscCall(SPHComputeRates_Private(sph, sph->time, u, f.data() + lead, SPH_RATES_DRIFT));
+  PetscCall(SPHComputeRates_Private(sph, sph->time, u, f.data(), SPH_RATES_DRIFT));
   sph->friction_init = PETSC_FALSE;
-  for (PetscInt p = 0; p < sph->nown; p++) u[(size_t)p * sph->bs + sph->friction_slot] = f[lead + (size_t)p * nd + sph->friction_slot - lead];
+  for (PetscInt p = 0; p < sph->nown; p++) u[(size_t)p * sph->bs + sph->friction_slot] = f[(size_t)p * nd + sph->friction_slot];
   PetscCall(VecRestoreArray(U, &u));
   PetscFunctionReturn(0);
 }

@@ -31,8 +31,8 @@
 typedef struct {
   Vec        F;     /* kick rates */
   PetscReal *fd;    /* drift rates, kept from the end of the previous step: the entries from the
-                       density on, bs - 2 dim a particle, after a lead of 2 dim (RateLayout,
-                       src/sph/rates.cpp); the position's rate is the state's own velocity */
+                       density on, bs - 2 dim a particle (RateLayout, src/sph/rates.cpp: entry k of
+                       particle p at fd[p (bs - 2 dim) + k]); the position's rate is the state's v */
   size_t     fdcap; /* values allocated at fd */
   PetscBool  fsal;  /* fd belongs to the current particles and state */
 } TS_SPHVerlet;
@@ -68,7 +68,7 @@ static PetscErrorCode TSSPHVerletKick(SPH sph, Vec U, PetscReal dt, Vec F)
 }
 
 /* Half a drift, threaded: of the positions (x: dx = dt/2 v, the state's velocity) and/or of the
-   other drifted entries (density, solid state) with the drift rates fd (their rows, past the lead). */
+   other drifted entries (density, solid state) with the drift rates fd. */
 static PetscErrorCode TSSPHVerletHalfDrift(SPH sph, Vec U, PetscReal dt, PetscBool x, const PetscReal *fd)
 {
   PetscScalar    *u;
@@ -83,7 +83,7 @@ static PetscErrorCode TSSPHVerletHalfDrift(SPH sph, Vec U, PetscReal dt, PetscBo
     if (x && !sph->bparams[B[p]].rigid) /* moving walls are placed by their motion law */
       for (PetscInt d = 0; d < dim; d++) up[d] += 0.5 * dt * up[dim + d];
     if (fd)
-      for (PetscInt k = 0; k < nd; k++) up[2 * dim + k] += 0.5 * dt * fd[(size_t)p * nd + k];
+      for (PetscInt k = 2 * dim; k < bs; k++) up[k] += 0.5 * dt * fd[(size_t)p * nd + k];
   }
   PetscCall(VecRestoreArray(U, &u));
   PetscCall(PetscLogFlops(2.0 * n * (dim + (fd ? nd : 0))));
@@ -107,7 +107,7 @@ static PetscErrorCode TSSPHVerletDriftRates(SPH sph, TS_SPHVerlet *vt, PetscReal
     vt->fdcap = need;
   }
   PetscCall(VecGetArrayRead(U, &u));
-  PetscCall(SPHComputeRates_Private(sph, t, u, vt->fd + lead, SPH_RATES_DRIFT));
+  PetscCall(SPHComputeRates_Private(sph, t, u, vt->fd, SPH_RATES_DRIFT));
   PetscCall(VecRestoreArrayRead(U, &u));
   PetscFunctionReturn(0);
 }
@@ -140,7 +140,7 @@ static PetscErrorCode TSStep_SPHVerlet(TS ts)
   sph = (SPH)ctx;
   if (!vt->fsal) PetscCall(TSSPHVerletDriftRates(sph, vt, t, U));
   PetscCall(TSPreStage(ts, t));
-  PetscCall(TSSPHVerletHalfDrift(sph, U, dt, PETSC_TRUE, vt->fd + 2 * sph->dim)); /* Q^{n+1/2} = Q^n + dt/2 D */
+  PetscCall(TSSPHVerletHalfDrift(sph, U, dt, PETSC_TRUE, vt->fd)); /* Q^{n+1/2} = Q^n + dt/2 D */
   PetscCall(TSSPHVerletPlace(sph, U, t, t + 0.5 * dt));
   PetscCall(TSSPHVerletReturn(sph, U));
   PetscCall(SPHComputeRatesVec_Private(sph, t + 0.5 * dt, U, vt->F, SPH_RATES_KICK));
@@ -149,7 +149,7 @@ static PetscErrorCode TSStep_SPHVerlet(TS ts)
   PetscCall(TSSPHVerletHalfDrift(sph, U, dt, PETSC_TRUE, NULL)); /* x^{n+1} = x^{n+1/2} + dt/2 v^{n+1}: exact */
   PetscCall(TSSPHVerletPlace(sph, U, t + 0.5 * dt, t + dt));
   PetscCall(TSSPHVerletDriftRates(sph, vt, t + dt, U));
-  PetscCall(TSSPHVerletHalfDrift(sph, U, dt, PETSC_FALSE, vt->fd + 2 * sph->dim)); /* the rest of Q with the rates at x^{n+1}, v^{n+1} */
+  PetscCall(TSSPHVerletHalfDrift(sph, U, dt, PETSC_FALSE, vt->fd)); /* the rest of Q with the rates at x^{n+1}, v^{n+1} */
   PetscCall(TSSPHVerletReturn(sph, U));
   PetscCall(TSPostStage(ts, t + dt, 0, &U));
   vt->fsal = PETSC_TRUE;
