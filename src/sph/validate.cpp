@@ -130,6 +130,18 @@ PetscErrorCode SPHValidateTSType_Private(SPH sph)
 
   PetscFunctionBegin;
   PetscCall(TSGetOptionsPrefix(sph->ts, &prefix));
+  /* GSPH drives the TS one step at a time: it sets each step's size and the end of each TSSolve
+     itself. These TS options would be ignored or, worse (-ts_max_time below -sph_end_time), stop
+     every TSSolve before it steps while GSPH's loop waits for -sph_end_time: refuse them. */
+  {
+    static const char *const ours[][2] = {
+      {"-ts_max_time", "-sph_end_time"}, {"-ts_max_steps", "-sph_max_steps"}, {"-ts_dt", "-sph_dt (or -sph_cfl)"}, {"-ts_time_step", "-sph_dt (or -sph_cfl)"}, {"-ts_init_time", "-sph_restart"}, {"-ts_exact_final_time", "-sph_end_time (the last step ends on it)"}, {"-ts_adapt_type", "-sph_cfl, -sph_cfl_force and -sph_dt_max (the step's conditions)"}, {"-ts_max_reject", "-sph_cfl"}, {"-ts_max_snes_failures", "-sph_cfl"}};
+    for (const auto &o : ours) {
+      char val[256] = "";
+      PetscCall(PetscOptionsGetString(NULL, prefix, o[0], val, sizeof(val), &set));
+      PetscCheck(!set, PetscObjectComm((PetscObject)sph), PETSC_ERR_ARG_WRONG, "-%s%s %s: GSPH sets the TS's steps itself and does not use this option; use %s", prefix ? prefix : "", o[0] + 1, val[0] ? val : "(no value)", o[1]);
+    }
+  }
   PetscCall(PetscOptionsGetString(NULL, prefix, "-ts_type", type, sizeof(type), &set));
   if (!set) PetscFunctionReturn(0);
   PetscCall(PetscFunctionListFind(TSList, type, &create));

@@ -143,6 +143,12 @@ def cases(A, d, ck, case):
     add(c + ["-ts_type", "beuler"], "-ts_type beuler is not an explicit integrator")
     add(c + ["-ts_type", "theta"], "-ts_type theta is not an explicit integrator")
     add(c + ["-ts_type", "bogus_integrator"], "bogus_integrator")
+    # TS options GSPH sets itself: -ts_max_time below the end time made every TSSolve return at once
+    # and the step loop spin for ever; the others were silently overridden
+    add(c + ["-ts_max_time", "0.001"], "-ts_max_time 0.001: GSPH sets the TS's steps itself and does not use this option; use -sph_end_time")
+    add(c + ["-ts_max_steps", "800"], "-ts_max_steps 800: GSPH sets the TS's steps itself and does not use this option; use -sph_max_steps")
+    add(c + ["-ts_dt", "1e-5"], "-ts_dt 1e-5: GSPH sets the TS's steps itself and does not use this option; use -sph_dt")
+    add(c + ["-ts_type", "rk", "-ts_adapt_type", "basic"], "-ts_adapt_type basic: GSPH sets the TS's steps itself")
     add(c + ["-sph_max_steps", "-1"], "-sph_max_steps -1", 2)
 
     # -- bodies: fluid, wall ------------------------------------------------------------------------
