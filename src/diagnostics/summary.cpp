@@ -38,6 +38,7 @@ static PetscErrorCode SPHMemoryBreakdown(SPH sph, std::vector<std::pair<const ch
     PetscCall(DMSwarmGetField(sph->sw, f, &bs, &type, &data));
     PetscCall(DMSwarmRestoreField(sph->sw, f, &bs, &type, &data));
     PetscCall(PetscDataTypeGetSize(type, &sz));
+    if (!strcmp(f, SPH_FIELD_DRIFT)) continue; /* the Verlet rates' row below */
     (strcmp(f, SPH_FIELD_STATE) ? sw_other : sw_state) += (PetscReal)sz * bs * n;
   }
   PetscCall(PetscObjectTypeCompare((PetscObject)sph->ts, TSSPHVERLET, &verlet));

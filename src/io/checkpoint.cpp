@@ -14,6 +14,8 @@
      /particles/mass, h   nparticles
      /particles/id        nparticles, the INT64 ids as reals (exact: checked < 2^53)
      /particles/body      nparticles, as reals
+     /particles/drift     nparticles x (bs - 2 dim), -ts_type sphverlet: the drift rates kept from
+                          the last step (src/sph/verlet.cpp); optional (absent: recomputed)
      /partition/count     nranks: particles per rank
      /partition/split     2 (nranks + 1): the Morton splitters as (high, low) 32-bit halves
      /series/output_times n_output_times (absent when empty)
@@ -273,6 +275,12 @@ PetscErrorCode SPHWriteCheckpoint(SPH sph, const char file[])
       for (PetscInt p = 0; p < n; p++) buf[p] = (PetscReal)mother[p];
       PetscCall(DMSwarmRestoreField(sph->sw, SPH_FIELD_MOTHER, NULL, NULL, (void **)&mother));
       PetscCall(WriteArray(comm, viewer, "mother", n, 1, buf.data()));
+    }
+    if (sph->ndrift && sph->drift_kept) { /* the Verlet step's kept drift rates (src/sph/verlet.cpp) */
+      PetscReal *fd;
+      PetscCall(DMSwarmGetField(sph->sw, SPH_FIELD_DRIFT, NULL, NULL, (void **)&fd));
+      PetscCall(WriteArray(comm, viewer, "drift", n, sph->ndrift, fd));
+      PetscCall(DMSwarmRestoreField(sph->sw, SPH_FIELD_DRIFT, NULL, NULL, (void **)&fd));
     }
   }
   PetscCall(PetscViewerHDF5PopGroup(viewer));
@@ -592,6 +600,18 @@ static PetscErrorCode ReadCheckpoint(SPH sph, const char file[], int trailer)
     }
     PetscCall(DMSwarmRestoreField(sph->sw, SPH_FIELD_STATE, NULL, NULL, (void **)&state));
     PetscCall(DMSwarmRestoreField(sph->sw, SPH_FIELD_BODY, NULL, NULL, (void **)&body));
+  }
+  sph->drift_kept = PETSC_FALSE;
+  if (sph->ndrift) { /* the Verlet step's kept drift rates, where the run that wrote the checkpoint had them (a checkpoint without them: recomputed at the first step) */
+    PetscBool has;
+    PetscCall(PetscViewerHDF5HasDataset(viewer, "/particles/drift", &has));
+    if (has && nparticles > 0) {
+      PetscReal *fd;
+      PetscCall(DMSwarmGetField(sph->sw, SPH_FIELD_DRIFT, NULL, NULL, (void **)&fd));
+      PetscCall(ReadArray(comm, viewer, file, "/particles", "drift", n, sph->ndrift, fd));
+      PetscCall(DMSwarmRestoreField(sph->sw, SPH_FIELD_DRIFT, NULL, NULL, (void **)&fd));
+      sph->drift_kept = PETSC_TRUE;
+    }
   }
   PetscCall(PetscViewerDestroy(&viewer));
 

@@ -159,6 +159,7 @@ void SPHSwarmFields_Private(SPH sph, std::vector<const char *> &fields, PetscBoo
     fields.push_back(SPH_FIELD_LEVEL);
     fields.push_back(SPH_FIELD_MOTHER);
   }
+  if (sph->ndrift) fields.push_back(SPH_FIELD_DRIFT);
   if (dmswarm) {
     fields.push_back(DMSwarmField_rank);
     fields.push_back(DMSwarmField_pid);
@@ -253,8 +254,9 @@ PetscErrorCode SPHRemoveParticles(SPH sph, PetscInt nrem, const PetscInt idx[])
     if (!drop[p]) perm.push_back(p);
   PetscCall(SPHPermuteFields(sph, perm));
   PetscCall(DMSwarmSetLocalSizes(sph->sw, (PetscInt)perm.size(), -1));
-  sph->rebuild  = PETSC_TRUE;
-  sph->prepared = PETSC_FALSE;
+  sph->rebuild    = PETSC_TRUE;
+  sph->prepared   = PETSC_FALSE;
+  sph->drift_kept = PETSC_FALSE; /* the neighbours of the removed particles lost pairs */
   PetscFunctionReturn(0);
 }
 
@@ -303,8 +305,9 @@ PetscErrorCode SPHAddParticleCopies(SPH sph, PetscInt nadd, const PetscInt src[]
     PetscCall(DMSwarmRestoreField(sph->sw, SPH_FIELD_STATE, NULL, NULL, (void **)&state));
   }
   sph->next_id += total;
-  sph->rebuild  = PETSC_TRUE;
-  sph->prepared = PETSC_FALSE;
+  sph->rebuild    = PETSC_TRUE;
+  sph->prepared   = PETSC_FALSE;
+  sph->drift_kept = PETSC_FALSE; /* the copies' neighbours gained pairs */
   PetscFunctionReturn(0);
 }
 

@@ -144,7 +144,7 @@ static inline void ClearRates(const PetscReal *qi, const SPHBodyParams *bi, Pets
     return;
   }
   if (PHASE == SPH_RATES_DRIFT) { /* the drift's rates start at the density (RateLayout) */
-    for (PetscInt k = 2 * DIM; k < bs; k++) fi[k] = 0.0;
+    for (PetscInt k = 0; k < bs - 2 * DIM; k++) fi[k] = 0.0;
     return;
   }
   for (PetscInt d = 0; d < DIM; d++) fi[d] = bi->rigid ? 0.0 : qi[Q_V + d];
@@ -155,12 +155,12 @@ static inline void ClearRates(const PetscReal *qi, const SPHBodyParams *bi, Pets
    the Verlet kick, which needs only the accelerations, dim values a particle (dv/dt at 0): the
    kick's rates are dim/bs of the state (160 B a particle less in 3D soil); for the Verlet drift,
    whose position rate is the velocity itself (src/sph/verlet.cpp drifts x with the state's v), the
-   entries from the density on, bs - 2 dim a particle. Row() is indexed by the state's entry; the
-   drift's rows overlap by 2 dim (entry k >= 2 dim of row i at F[i (bs - 2 dim) + k]), so its
-   buffer holds 2 dim values more than n (bs - 2 dim). */
+   entries from the density on, bs - 2 dim a particle (state entry k >= 2 dim of row i at
+   F[i (bs - 2 dim) + k - kLead]): the swarm field SPH_FIELD_DRIFT, which travels with the particles. */
 template <int DIM, int PHASE>
 struct RateLayout {
-  static constexpr PetscInt kVel = PHASE == SPH_RATES_KICK ? 0 : DIM;
+  static constexpr PetscInt kVel  = PHASE == SPH_RATES_KICK ? 0 : DIM;
+  static constexpr PetscInt kLead = PHASE == SPH_RATES_DRIFT ? 2 * DIM : 0; /* the state's entry of a drift row's first value */
   static PetscInt           Stride(PetscInt bs) { return PHASE == SPH_RATES_KICK ? DIM : (PHASE == SPH_RATES_DRIFT ? bs - 2 * DIM : bs); }
   static PetscReal         *Row(PetscReal *F, PetscInt i, PetscInt bs) { return F + (size_t)i * Stride(bs); }
 };
@@ -324,7 +324,7 @@ struct FluidPass {
       a2 = StoreAcceleration<DIM>(L.acc, g, damp, L.qi + Q_V, fi + RateLayout<DIM, PHASE>::kVel);
       if (react.Wants(i)) react.Finish(L.R, i, L.qi[Q_M]);
     }
-    if (PHASE != SPH_RATES_KICK) fi[2 * DIM] = L.drho;
+    if (PHASE != SPH_RATES_KICK) fi[2 * DIM - RateLayout<DIM, PHASE>::kLead] = L.drho;
     return a2;
   }
 };
@@ -475,7 +475,7 @@ struct SolidPass {
     PetscReal *fi = RateLayout<DIM, PHASE>::Row(F, i, bs);
     ClearRates<DIM, PHASE>(L.qi, L.bi, bs, fi);
     if (PHASE != SPH_RATES_KICK)
-      for (PetscInt d = 0; d < DIM; d++) fi[SPH_UOFF(DIM) + d] = L.qi[Q_V + d]; /* displacement */
+      for (PetscInt d = 0; d < DIM; d++) fi[SPH_UOFF(DIM) - RateLayout<DIM, PHASE>::kLead + d] = L.qi[Q_V + d]; /* displacement */
     if (L.bi->kind == SPH_BODY_WALL) return false;
     for (PetscInt d = 0; d < DIM; d++) L.vi[d] = L.qi[Q_V + d];
     L.rhoi   = L.qi[Q_RHO];
@@ -661,7 +661,7 @@ struct SolidPass {
       sn = PetscMax(0.5 * sn, 0.0);
       for (PetscInt d = 0; d < DIM; d++) vt += (vr[d] - vrn * n[d]) * (vr[d] - vrn * n[d]);
       vt = PetscSqrtReal(vt);
-      fi[fslot] = finit ? sn : (vt / flen + L.ci / frest) / L.qi[Q_H] * (sn - st);
+      fi[fslot - RateLayout<DIM, PHASE>::kLead] = finit ? sn : (vt / flen + L.ci / frest) / L.qi[Q_H] * (sn - st);
     }
     if (PHASE == SPH_RATES_DRIFT) return;
     PetscReal an = 0, aN[3] = {0, 0, 0}, ao[3] = {0, 0, 0}, aon = 0, fs[3] = {0, 0, 0}, fm = 0, tand = 0, ca = 0;
@@ -705,14 +705,15 @@ struct SolidPass {
     if constexpr (FRIC) {
       if (L.fr.ws > 0) Friction(i, L, fi);
       else if (PHASE != SPH_RATES_KICK && L.bi->kind == SPH_BODY_SOLID) /* off the walls: relaxes to 0 */
-        fi[fslot] = finit ? 0.0 : -L.ci / (frest * L.qi[Q_H]) * L.ui[fslot];
+        fi[fslot - RateLayout<DIM, PHASE>::kLead] = finit ? 0.0 : -L.ci / (frest * L.qi[Q_H]) * L.ui[fslot];
     }
     if (PHASE == SPH_RATES_ALL || PHASE == SPH_RATES_KICK) {
       if (!L.bi->fixed) a2 = StoreAcceleration<DIM>(L.acc, g, damp, L.qi + Q_V, fi + RateLayout<DIM, PHASE>::kVel);
       if (react.Wants(i)) react.Finish(L.R, i, L.qi[Q_M]);
     }
     if (PHASE == SPH_RATES_KICK) return a2;
-    fi[2 * DIM] = L.drho;
+    constexpr PetscInt lead = RateLayout<DIM, PHASE>::kLead;
+    fi[2 * DIM - lead] = L.drho;
     if (L.bi->kind == SPH_BODY_SOLID) {
       const PetscReal *sig = L.ui + SPH_SOFF(DIM);
       PetscReal        Ld[3][3];
@@ -723,8 +724,8 @@ struct SolidPass {
       for (PetscInt a = 0; a < 3; a++)
         for (PetscInt b = 0; b < 3; b++) Lm(a, b) = Ld[a][b];
       /* the body's model: stress and history rates; the strain rate is the same for every model */
-      gsph::material::Rates(L.bi, sig, L.ui + SPH_HOFF(DIM), Lm, fi + SPH_SOFF(DIM), fi + SPH_HOFF(DIM));
-      Eigen::Map<gsph::solid::Voigt6>(fi + SPH_EOFF(DIM)) = gsph::solid::FromTensor(gsph::solid::StrainRate(Lm));
+      gsph::material::Rates(L.bi, sig, L.ui + SPH_HOFF(DIM), Lm, fi + SPH_SOFF(DIM) - lead, fi + SPH_HOFF(DIM) - lead);
+      Eigen::Map<gsph::solid::Voigt6>(fi + SPH_EOFF(DIM) - lead) = gsph::solid::FromTensor(gsph::solid::StrainRate(Lm));
     }
     return a2;
   }
@@ -827,7 +828,7 @@ static void DisplacementGradient(SPH sph)
 /* The rates of one phase at the owned state u: refreshes the ghosts and the derived quantities,
    then runs the pair loop. SPH_RATES_ALL fills every rate (the right-hand side of the TS types of
    PETSc) in the state's layout; SPH_RATES_DRIFT only the rates of density and the solid state,
-   bs - 2 dim values a particle, f of 2 dim + nown (bs - 2 dim) values; SPH_RATES_KICK only
+   bs - 2 dim values a particle from the density on, f of nown (bs - 2 dim) values; SPH_RATES_KICK only
    the accelerations, dim values a particle (the two halves of TSSPHVERLET, src/sph/verlet.cpp;
    RateLayout). */
 PetscErrorCode SPHComputeRates_Private(SPH sph, PetscReal t, const PetscReal *u, PetscReal *f, PetscInt phase)

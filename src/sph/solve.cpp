@@ -92,8 +92,68 @@ static PetscErrorCode SPHRebuild(SPH sph)
   for (PetscInt p = 0; p < n; p++)
     for (PetscInt d = 0; d < dim; d++) sph->X0[p * dim + d] = sph->X[p * bs + d];
   sph->rebuild = PETSC_FALSE;
-  sph->nrebuild++;
-  PetscCall(TSSPHVerletInvalidate_Private(sph->ts));
+  sph->nrebuild++; /* the Verlet step's kept drift rates went with their particles (SPH_FIELD_DRIFT) */
+  PetscFunctionReturn(0);
+}
+
+/* The step's size from the CFL, viscous, force and skin conditions (or -sph_dt), over the swarm's
+   particles as they are now (the lists need not be current: the skin test asks for it first). */
+static PetscErrorCode SPHComputeTimeStep(SPH sph, PetscReal *dt)
+{
+  const PetscInt dim = sph->dim, bs = sph->bs;
+  PetscInt       n;
+  PetscReal     *X, *H;
+  PetscInt      *B;
+  PetscReal      loc[3] = {PETSC_MAX_REAL, PETSC_MAX_REAL, 0}, glob[3]; /* cfl dt, h_min, v_max */
+
+  PetscFunctionBegin;
+  PetscCall(DMSwarmGetLocalSize(sph->sw, &n));
+  PetscCall(DMSwarmGetField(sph->sw, SPH_FIELD_STATE, NULL, NULL, (void **)&X));
+  PetscCall(DMSwarmGetField(sph->sw, SPH_FIELD_H, NULL, NULL, (void **)&H));
+  PetscCall(DMSwarmGetField(sph->sw, SPH_FIELD_BODY, NULL, NULL, (void **)&B));
+  {
+    PetscReal l0 = PETSC_MAX_REAL, l1 = PETSC_MAX_REAL, l2 = 0; /* min and max are exact in any order */
+#pragma omp parallel for schedule(static) reduction(min : l0, l1) reduction(max : l2)
+    for (PetscInt i = 0; i < n; i++) {
+      const SPHBodyParams *b = &sph->bparams[B[i]];
+      PetscReal            v2 = 0;
+      for (PetscInt d = 0; d < dim; d++) v2 += X[i * bs + dim + d] * X[i * bs + dim + d];
+      const PetscReal v = PetscSqrtReal(v2);
+      if (b->kind == SPH_BODY_WALL) { /* a moving wall enters the skin condition only */
+        l2 = PetscMax(l2, v);
+        continue;
+      }
+      l0                = PetscMin(l0, H[i] / (b->c0 + v));
+      l1                = PetscMin(l1, H[i]);
+      l2                = PetscMax(l2, v);
+    }
+    loc[0] = l0;
+    loc[1] = l1;
+    loc[2] = l2;
+  }
+  PetscCall(DMSwarmRestoreField(sph->sw, SPH_FIELD_BODY, NULL, NULL, (void **)&B));
+  PetscCall(DMSwarmRestoreField(sph->sw, SPH_FIELD_H, NULL, NULL, (void **)&H));
+  PetscCall(DMSwarmRestoreField(sph->sw, SPH_FIELD_STATE, NULL, NULL, (void **)&X));
+  loc[2] = -loc[2];
+  PetscCall(MPIU_Allreduce(loc, glob, 3, MPIU_REAL, MPIU_MIN, PetscObjectComm((PetscObject)sph)));
+  glob[2]               = -glob[2];
+  const PetscReal skin  = sph->skin * sph->kernel.kappa * sph->hmax;
+  PetscReal       dtc   = sph->cfl * glob[0];
+  /* viscous condition dt <= 0.125 h^2/nu with the kinematic viscosity equivalent to the artificial
+     viscosity, nu = alpha h c / 8 (Monaghan 2005, Rep. Prog. Phys. 68:1703, sec. 4.2): dt <= h/(alpha c) */
+  PetscReal dtv = sph->av_alpha > 0 ? glob[0] / sph->av_alpha : PETSC_MAX_REAL;
+  PetscReal       dtf   = sph->amax > 0 ? sph->cfl_force * PetscSqrtReal(glob[1] / sph->amax) : PETSC_MAX_REAL;
+  /* no particle may move more than a quarter of the skin in a step (pairs move at most half) */
+  PetscReal dts = PETSC_MAX_REAL;
+  {
+    const PetscReal a = sph->amax, v = glob[2], s = 0.25 * skin;
+    if (a > 0) dts = (-v + PetscSqrtReal(v * v + 2 * a * s)) / a;
+    else if (v > 0) dts = s / v;
+  }
+  PetscReal dtm = PetscMin(PetscMin(PetscMin(dtc, dtv), dtf), PetscMin(dts, sph->dt_max));
+  if (sph->dt_fixed > 0) dtm = sph->dt_fixed;
+  PetscCheck(dtm > 0 && PetscIsNormalReal(dtm), PetscObjectComm((PetscObject)sph), PETSC_ERR_FP, "time step %g at step %" PetscInt_FMT " is not positive (CFL %g, force %g, skin %g)", (double)dtm, sph->step, (double)dtc, (double)dtf, (double)dts);
+  *dt = dtm;
   PetscFunctionReturn(0);
 }
 
@@ -107,21 +167,30 @@ PetscErrorCode SPHPrepareStep_Private(SPH sph)
   PetscFunctionBegin;
   if (sph->prepared) PetscFunctionReturn(0);
   PetscCall(DMSwarmGetLocalSize(sph->sw, &n));
+  if (!rebuild && sph->amax < 0) rebuild = PETSC_TRUE; /* no acceleration known yet to bound the step's motion */
   if (!rebuild) {
     /* Verlet skin: the lists stay valid while no pair has closed in by more than the skin, i.e.
-       while every particle has moved less than half of it (a quarter now, a quarter this step). */
-    PetscReal dmax = 0, gmax;
+       while every particle stays within half of it of where the lists were built. So they serve
+       the coming step if every particle, moved there by |x - x0| already, moves at most the rest
+       in it: |x - x0| + |v| dt + a dt^2 <= skin/2, with dt the step's own and a twice the last
+       step's largest acceleration (a step moves a particle by v dt + a' dt^2/2). The step's skin
+       condition keeps |v| dt + a dt^2/2 within a quarter of the skin, so fresh lists always serve. */
+    PetscReal dt, dmax = 0, gmax;
+    PetscCall(SPHComputeTimeStep(sph, &dt));
     PetscCall(DMSwarmGetField(sph->sw, SPH_FIELD_STATE, NULL, NULL, (void **)&state));
     const PetscReal *X0 = sph->X0.data();
 #pragma omp parallel for schedule(static) reduction(max : dmax) /* a max: the same in any order */
     for (PetscInt p = 0; p < n; p++) {
-      PetscReal d2 = 0;
-      for (PetscInt d = 0; d < dim; d++) d2 += (state[p * bs + d] - X0[p * dim + d]) * (state[p * bs + d] - X0[p * dim + d]);
-      dmax = PetscMax(dmax, d2);
+      PetscReal d2 = 0, v2 = 0;
+      for (PetscInt d = 0; d < dim; d++) {
+        d2 += (state[p * bs + d] - X0[p * dim + d]) * (state[p * bs + d] - X0[p * dim + d]);
+        v2 += state[p * bs + dim + d] * state[p * bs + dim + d];
+      }
+      dmax = PetscMax(dmax, PetscSqrtReal(d2) + PetscSqrtReal(v2) * dt);
     }
     PetscCall(DMSwarmRestoreField(sph->sw, SPH_FIELD_STATE, NULL, NULL, (void **)&state));
     PetscCall(MPIU_Allreduce(&dmax, &gmax, 1, MPIU_REAL, MPIU_MAX, PetscObjectComm((PetscObject)sph)));
-    rebuild = (PetscBool)(PetscSqrtReal(gmax) > 0.25 * sph->skin * sph->kernel.kappa * sph->hmax);
+    rebuild = (PetscBool)(gmax + sph->amax * dt * dt > 0.5 * sph->skin * sph->kernel.kappa * sph->hmax);
   }
   if (rebuild) PetscCall(SPHRebuild(sph));
   else {
@@ -173,57 +242,6 @@ PetscErrorCode SPHSolidReturn_Private(SPH sph, PetscReal *state)
   PetscFunctionReturn(0);
 }
 
-static PetscErrorCode SPHComputeTimeStep(SPH sph, PetscReal *dt)
-{
-  const PetscInt   dim = sph->dim, bs = sph->bs, n = sph->nown;
-  const PetscReal *X   = sph->X.data(), *H = sph->H.data();
-  const PetscInt  *B   = sph->B.data();
-  PetscReal        loc[3] = {PETSC_MAX_REAL, PETSC_MAX_REAL, 0}, glob[3]; /* cfl dt, h_min, v_max */
-
-  PetscFunctionBegin;
-  {
-    PetscReal l0 = PETSC_MAX_REAL, l1 = PETSC_MAX_REAL, l2 = 0; /* min and max are exact in any order */
-#pragma omp parallel for schedule(static) reduction(min : l0, l1) reduction(max : l2)
-    for (PetscInt i = 0; i < n; i++) {
-      const SPHBodyParams *b = &sph->bparams[B[i]];
-      PetscReal            v2 = 0;
-      for (PetscInt d = 0; d < dim; d++) v2 += X[i * bs + dim + d] * X[i * bs + dim + d];
-      const PetscReal v = PetscSqrtReal(v2);
-      if (b->kind == SPH_BODY_WALL) { /* a moving wall enters the skin condition only */
-        l2 = PetscMax(l2, v);
-        continue;
-      }
-      l0                = PetscMin(l0, H[i] / (b->c0 + v));
-      l1                = PetscMin(l1, H[i]);
-      l2                = PetscMax(l2, v);
-    }
-    loc[0] = l0;
-    loc[1] = l1;
-    loc[2] = l2;
-  }
-  loc[2] = -loc[2];
-  PetscCall(MPIU_Allreduce(loc, glob, 3, MPIU_REAL, MPIU_MIN, PetscObjectComm((PetscObject)sph)));
-  glob[2]               = -glob[2];
-  const PetscReal skin  = sph->skin * sph->kernel.kappa * sph->hmax;
-  PetscReal       dtc   = sph->cfl * glob[0];
-  /* viscous condition dt <= 0.125 h^2/nu with the kinematic viscosity equivalent to the artificial
-     viscosity, nu = alpha h c / 8 (Monaghan 2005, Rep. Prog. Phys. 68:1703, sec. 4.2): dt <= h/(alpha c) */
-  PetscReal dtv = sph->av_alpha > 0 ? glob[0] / sph->av_alpha : PETSC_MAX_REAL;
-  PetscReal       dtf   = sph->amax > 0 ? sph->cfl_force * PetscSqrtReal(glob[1] / sph->amax) : PETSC_MAX_REAL;
-  /* no particle may move more than a quarter of the skin in a step (pairs move at most half) */
-  PetscReal dts = PETSC_MAX_REAL;
-  {
-    const PetscReal a = sph->amax, v = glob[2], s = 0.25 * skin;
-    if (a > 0) dts = (-v + PetscSqrtReal(v * v + 2 * a * s)) / a;
-    else if (v > 0) dts = s / v;
-  }
-  PetscReal dtm = PetscMin(PetscMin(PetscMin(dtc, dtv), dtf), PetscMin(dts, sph->dt_max));
-  if (sph->dt_fixed > 0) dtm = sph->dt_fixed;
-  PetscCheck(dtm > 0 && PetscIsNormalReal(dtm), PetscObjectComm((PetscObject)sph), PETSC_ERR_FP, "time step %g at step %" PetscInt_FMT " is not positive (CFL %g, force %g, skin %g)", (double)dtm, sph->step, (double)dtc, (double)dtf, (double)dts);
-  *dt = dtm;
-  PetscFunctionReturn(0);
-}
-
 /* Kinetic damping (dynamic relaxation, Cundall 1987's kinetic damping; Bui et al. 2011 use damping
    to bring slopes to equilibrium): until -sph_damping_end_time, when the total kinetic energy of
    the moving particles has passed a peak (it fell in this step), every velocity is set to zero.
@@ -249,8 +267,8 @@ static PetscErrorCode SPHKineticDamping(SPH sph)
         for (PetscInt d = 0; d < sph->dim; d++) state[(size_t)p * sph->bs + sph->dim + d] = 0.0;
     PetscCall(DMSwarmRestoreField(sph->sw, SPH_FIELD_BODY, NULL, NULL, (void **)&body));
     PetscCall(DMSwarmRestoreField(sph->sw, SPH_FIELD_STATE, NULL, NULL, (void **)&state));
-    PetscCall(TSSPHVerletInvalidate_Private(sph->ts));
-    sph->ke_prev = 0;
+    sph->drift_kept = PETSC_FALSE; /* the kept drift rates read v */
+    sph->ke_prev    = 0;
     sph->nresets++;
   } else sph->ke_prev = dg.kinetic;
   PetscFunctionReturn(0);
@@ -346,7 +364,7 @@ static PetscBool SPHEndReached(SPH sph) { return (PetscBool)(sph->time >= sph->e
 static PetscErrorCode SPHFrictionInitialise(SPH sph, Vec U)
 {
   const PetscInt         nd = sph->bs - 2 * sph->dim; /* the drift's layout (src/sph/rates.cpp, RateLayout) */
-  std::vector<PetscReal> f(2 * sph->dim + (size_t)sph->nown * nd);
+  std::vector<PetscReal> f((size_t)sph->nown * nd);
   PetscScalar           *u;
 
   PetscFunctionBegin;
@@ -354,7 +372,7 @@ static PetscErrorCode SPHFrictionInitialise(SPH sph, Vec U)
   sph->friction_init = PETSC_TRUE;
   PetscCall(SPHComputeRates_Private(sph, sph->time, u, f.data(), SPH_RATES_DRIFT));
   sph->friction_init = PETSC_FALSE;
-  for (PetscInt p = 0; p < sph->nown; p++) u[(size_t)p * sph->bs + sph->friction_slot] = f[(size_t)p * nd + sph->friction_slot];
+  for (PetscInt p = 0; p < sph->nown; p++) u[(size_t)p * sph->bs + sph->friction_slot] = f[(size_t)p * nd + sph->friction_slot - 2 * sph->dim];
   PetscCall(VecRestoreArray(U, &u));
   PetscFunctionReturn(0);
 }

@@ -563,6 +563,15 @@ PetscErrorCode SPHSetUp(SPH sph)
     PetscCall(DMSwarmRegisterPetscDatatypeField(sph->sw, SPH_FIELD_LEVEL, 1, PETSC_INT));
     PetscCall(DMSwarmRegisterPetscDatatypeField(sph->sw, SPH_FIELD_MOTHER, 1, PETSC_INT64));
   }
+  {
+    /* the Verlet step's kept drift rates travel with their particles (sort, migration, removal):
+       a rebuild of the lists then leaves the trajectory alone (src/sph/verlet.cpp) */
+    PetscBool verlet;
+    PetscCall(PetscObjectTypeCompare((PetscObject)sph->ts, TSSPHVERLET, &verlet));
+    sph->ndrift     = verlet ? sph->bs - 2 * sph->dim : 0;
+    sph->drift_kept = PETSC_FALSE;
+    if (sph->ndrift) PetscCall(DMSwarmRegisterPetscDatatypeField(sph->sw, SPH_FIELD_DRIFT, sph->ndrift, PETSC_REAL));
+  }
   PetscCall(DMSwarmFinalizeFieldRegister(sph->sw));
   PetscCall(DMSwarmSetLocalSizes(sph->sw, 0, 16));
 

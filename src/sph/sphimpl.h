@@ -33,6 +33,7 @@
 #define SPH_FIELD_BODY  "body"
 #define SPH_FIELD_LEVEL  "level"  /* dynamic refinement only: PETSC_INT, 0 for a particle of the initial lattice */
 #define SPH_FIELD_MOTHER "mother" /* dynamic refinement only: PETSC_INT64, the id of the particle split into this one (-1: none) */
+#define SPH_FIELD_DRIFT  "drift"  /* -ts_type sphverlet only: PETSC_REAL, bs - 2 dim a particle, the drift rates kept from the end of the last step (src/sph/verlet.cpp) */
 
 /* What a body's particles are. Walls are fixed (or prescribed-motion) boundary particles. */
 typedef enum { SPH_BODY_FLUID = 0, SPH_BODY_WALL = 1, SPH_BODY_SOLID = 2 } SPHBodyKind;
@@ -201,6 +202,8 @@ struct _p_SPH {
   PetscBool prepared;          /* halo and neighbour lists are valid for the current step */
   PetscBool derived_current;   /* D holds the derived quantities of the owned state between steps (not of a stage) */
   PetscBool rebuild;           /* force migrate + halo + neighbour rebuild at the next step */
+  PetscInt  ndrift;            /* values a particle of the swarm field SPH_FIELD_DRIFT (bs - 2 dim; 0: not registered, another TS type) */
+  PetscBool drift_kept;        /* that field holds the drift rates of the current particles and state (src/sph/verlet.cpp) */
   PetscInt  next_sort;         /* step at or after which the next rebuild re-sorts in Morton order */
   PetscInt  nrebuild;          /* number of rebuilds so far */
   std::vector<PetscReal> X0;   /* owned positions at the last rebuild (dim each) */
@@ -339,7 +342,6 @@ PETSC_INTERN PetscReal      SPHRefineParticleSpacing_Private(SPH, const SPHBody 
 PETSC_INTERN void           SPHSwarmFields_Private(SPH, std::vector<const char *> &, PetscBool); /* partition/partition.cpp: the swarm's fields (PETSC_TRUE: with DMSwarm's rank and pid) */
 #define TSSPHVERLET "sphverlet"
 PETSC_INTERN PetscErrorCode TSCreate_SPHVerlet(TS);                  /* sph/verlet.cpp */
-PETSC_INTERN PetscErrorCode TSSPHVerletInvalidate_Private(TS);
 PETSC_INTERN PetscErrorCode SPHCreateKickRates_Private(SPH, Vec *); /* sph/verlet.cpp: a Vec for the kick's rates (dv/dt alone) */
 PETSC_INTERN PetscErrorCode SPHPrepareStep_Private(SPH);             /* sph/solve.cpp */
 PETSC_INTERN PetscErrorCode SPHOptionsSetFromOptions_Private(SPH);   /* sph/options.cpp */

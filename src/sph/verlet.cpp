@@ -19,8 +19,13 @@
    spin terms), not in x or v; with those terms absent the scheme is second order
    (tests/unit/test_integrator.cpp measures it). Keeping the rates of the kick's positions instead
    (one kernel evaluation per pair and step) lags x by dt/2 and is only first order.
-   The kept rates are recomputed at the current state whenever the particles were rebuilt
-   (migrated, sorted, added, removed), so a restart, which always rebuilds, continues bit for bit.
+   The kept rates are a field of the swarm (SPH_FIELD_DRIFT), so the sort, the migration and the
+   removal of particles that left the domain carry them with their particles: a rebuild of the lists
+   between steps changes no rate, and the trajectory does not depend on when the lists are rebuilt
+   (on -sph_skin) beyond round-off. They are recomputed at the current state only where the
+   particles themselves changed (added, removed, split, merged), where the velocities were reset
+   (kinetic damping) and at the first step; a checkpoint stores them, so a restart continues bit
+   for bit.
    Solid stresses are returned to the yield surface after each half drift (Bui et al. 2008 apply
    it after every stress update).
    Used with the same dt conditions as RK; the acoustic CFL can be about twice as large.
@@ -28,13 +33,12 @@
 #include "sphimpl.h"
 #include <petsc/private/tsimpl.h>
 
+/* The drift rates, kept from the end of the previous step, are the swarm field SPH_FIELD_DRIFT:
+   the entries from the density on, bs - 2 dim a particle (RateLayout, src/sph/rates.cpp: entry
+   k >= 2 dim of particle p at fd[p (bs - 2 dim) + k - 2 dim]); the position's rate is the state's
+   v. sph->drift_kept says whether they belong to the current particles and state. */
 typedef struct {
-  Vec        F;     /* kick rates */
-  PetscReal *fd;    /* drift rates, kept from the end of the previous step: the entries from the
-                       density on, bs - 2 dim a particle (RateLayout, src/sph/rates.cpp: entry k of
-                       particle p at fd[p (bs - 2 dim) + k]); the position's rate is the state's v */
-  size_t     fdcap; /* values allocated at fd */
-  PetscBool  fsal;  /* fd belongs to the current particles and state */
+  Vec F; /* kick rates */
 } TS_SPHVerlet;
 
 static PetscErrorCode TSSPHVerletReturn(SPH sph, Vec U)
@@ -83,32 +87,26 @@ static PetscErrorCode TSSPHVerletHalfDrift(SPH sph, Vec U, PetscReal dt, PetscBo
     if (x && !sph->bparams[B[p]].rigid) /* moving walls are placed by their motion law */
       for (PetscInt d = 0; d < dim; d++) up[d] += 0.5 * dt * up[dim + d];
     if (fd)
-      for (PetscInt k = 2 * dim; k < bs; k++) up[k] += 0.5 * dt * fd[(size_t)p * nd + k];
+      for (PetscInt k = 2 * dim; k < bs; k++) up[k] += 0.5 * dt * fd[(size_t)p * nd + k - 2 * dim];
   }
   PetscCall(VecRestoreArray(U, &u));
   PetscCall(PetscLogFlops(2.0 * n * (dim + (fd ? nd : 0))));
   PetscFunctionReturn(0);
 }
 
-/* The drift rates at U into vt->fd, allocated (grown only) for the current particles. */
-static PetscErrorCode TSSPHVerletDriftRates(SPH sph, TS_SPHVerlet *vt, PetscReal t, Vec U)
+/* The drift rates at U into fd, the swarm field SPH_FIELD_DRIFT of the current particles. */
+static PetscErrorCode TSSPHVerletDriftRates(SPH sph, PetscReal t, Vec U, PetscReal *fd)
 {
-  const PetscInt     lead = 2 * sph->dim;
-  const size_t       need = lead + (size_t)sph->nown * (sph->bs - lead);
   const PetscScalar *u;
   PetscInt           nloc;
 
   PetscFunctionBegin;
   PetscCall(VecGetLocalSize(U, &nloc));
   PetscCheck(nloc == sph->nown * sph->bs, PETSC_COMM_SELF, PETSC_ERR_PLIB, "TS state has %" PetscInt_FMT " entries, expected %" PetscInt_FMT, nloc, sph->nown * sph->bs);
-  if (vt->fdcap < need) {
-    PetscCall(PetscFree(vt->fd));
-    PetscCall(PetscMalloc1(need, &vt->fd));
-    vt->fdcap = need;
-  }
   PetscCall(VecGetArrayRead(U, &u));
-  PetscCall(SPHComputeRates_Private(sph, t, u, vt->fd, SPH_RATES_DRIFT));
+  PetscCall(SPHComputeRates_Private(sph, t, u, fd, SPH_RATES_DRIFT));
   PetscCall(VecRestoreArrayRead(U, &u));
+  sph->drift_kept = PETSC_TRUE;
   PetscFunctionReturn(0);
 }
 
@@ -138,9 +136,14 @@ static PetscErrorCode TSStep_SPHVerlet(TS ts)
   PetscCall(TSGetRHSFunction(ts, NULL, &fn, &ctx));
   PetscCheck(fn == SPHRHSFunction_Private && ctx, PetscObjectComm((PetscObject)ts), PETSC_ERR_ARG_WRONGSTATE, "-ts_type %s is GSPH's own integrator: it runs only inside an SPH solver", TSSPHVERLET);
   sph = (SPH)ctx;
-  if (!vt->fsal) PetscCall(TSSPHVerletDriftRates(sph, vt, t, U));
+  PetscCheck(sph->ndrift == sph->bs - 2 * sph->dim, PetscObjectComm((PetscObject)ts), PETSC_ERR_ARG_WRONGSTATE, "-ts_type %s was chosen after SPHSetUp(): its drift rates have no swarm field", TSSPHVERLET);
+  PetscReal *fd;
+  PetscInt   kept = sph->drift_kept, allkept;
+  PetscCall(MPIU_Allreduce(&kept, &allkept, 1, MPIU_INT, MPI_MIN, PetscObjectComm((PetscObject)ts))); /* a recompute is collective: where one rank's changed, all */
+  PetscCall(DMSwarmGetField(sph->sw, SPH_FIELD_DRIFT, NULL, NULL, (void **)&fd));
+  if (!allkept) PetscCall(TSSPHVerletDriftRates(sph, t, U, fd));
   PetscCall(TSPreStage(ts, t));
-  PetscCall(TSSPHVerletHalfDrift(sph, U, dt, PETSC_TRUE, vt->fd)); /* Q^{n+1/2} = Q^n + dt/2 D */
+  PetscCall(TSSPHVerletHalfDrift(sph, U, dt, PETSC_TRUE, fd)); /* Q^{n+1/2} = Q^n + dt/2 D */
   PetscCall(TSSPHVerletPlace(sph, U, t, t + 0.5 * dt));
   PetscCall(TSSPHVerletReturn(sph, U));
   PetscCall(SPHComputeRatesVec_Private(sph, t + 0.5 * dt, U, vt->F, SPH_RATES_KICK));
@@ -148,11 +151,11 @@ static PetscErrorCode TSStep_SPHVerlet(TS ts)
   PetscCall(SPHRigidKick_Private(sph, dt)); /* free walls: Newton-Euler with this kick's reaction */
   PetscCall(TSSPHVerletHalfDrift(sph, U, dt, PETSC_TRUE, NULL)); /* x^{n+1} = x^{n+1/2} + dt/2 v^{n+1}: exact */
   PetscCall(TSSPHVerletPlace(sph, U, t + 0.5 * dt, t + dt));
-  PetscCall(TSSPHVerletDriftRates(sph, vt, t + dt, U));
-  PetscCall(TSSPHVerletHalfDrift(sph, U, dt, PETSC_FALSE, vt->fd)); /* the rest of Q with the rates at x^{n+1}, v^{n+1} */
+  PetscCall(TSSPHVerletDriftRates(sph, t + dt, U, fd));
+  PetscCall(TSSPHVerletHalfDrift(sph, U, dt, PETSC_FALSE, fd)); /* the rest of Q with the rates at x^{n+1}, v^{n+1} */
+  PetscCall(DMSwarmRestoreField(sph->sw, SPH_FIELD_DRIFT, NULL, NULL, (void **)&fd));
   PetscCall(TSSPHVerletReturn(sph, U));
   PetscCall(TSPostStage(ts, t + dt, 0, &U));
-  vt->fsal = PETSC_TRUE;
   ts->ptime += dt;
   PetscFunctionReturn(0);
 }
@@ -179,7 +182,6 @@ static PetscErrorCode TSSetUp_SPHVerlet(TS ts)
   PetscCall(TSGetRHSFunction(ts, NULL, &fn, &ctx));
   PetscCheck(fn == SPHRHSFunction_Private && ctx, PetscObjectComm((PetscObject)ts), PETSC_ERR_ARG_WRONGSTATE, "-ts_type %s is GSPH's own integrator: it runs only inside an SPH solver", TSSPHVERLET);
   PetscCall(SPHCreateKickRates_Private((SPH)ctx, &vt->F));
-  vt->fsal = PETSC_FALSE;
   PetscFunctionReturn(0);
 }
 
@@ -188,10 +190,7 @@ static PetscErrorCode TSReset_SPHVerlet(TS ts)
   TS_SPHVerlet *vt = (TS_SPHVerlet *)ts->data;
 
   PetscFunctionBegin;
-  PetscCall(VecDestroy(&vt->F));
-  PetscCall(PetscFree(vt->fd));
-  vt->fdcap = 0;
-  vt->fsal  = PETSC_FALSE;
+  PetscCall(VecDestroy(&vt->F)); /* the kept drift rates are the swarm's: a reset of the sizes keeps them */
   PetscFunctionReturn(0);
 }
 
@@ -210,18 +209,6 @@ static PetscErrorCode TSView_SPHVerlet(TS ts, PetscViewer viewer)
   PetscFunctionBegin;
   PetscCall(PetscObjectTypeCompare((PetscObject)viewer, PETSCVIEWERASCII, &iascii));
   if (iascii) PetscCall(PetscViewerASCIIPrintf(viewer, "  Velocity Verlet with (x, rho, stress) drifted and v kicked; 1 kick + 1 drift pair loop per step\n"));
-  PetscFunctionReturn(0);
-}
-
-/* The particles changed (rebuild, sort, migration) or the state was set from outside: the kept
-   drift rates no longer belong to them. */
-PetscErrorCode TSSPHVerletInvalidate_Private(TS ts)
-{
-  PetscBool match;
-
-  PetscFunctionBegin;
-  PetscCall(PetscObjectTypeCompare((PetscObject)ts, TSSPHVERLET, &match));
-  if (match) ((TS_SPHVerlet *)ts->data)->fsal = PETSC_FALSE;
   PetscFunctionReturn(0);
 }
 

@@ -936,6 +936,37 @@ def test_parallel_equivalence():
     print("max relative position difference over all runs: %.3e (tolerance 1e-12)" % worst)
 
 
+def test_skin_independence():
+    """The Verlet step's kept drift rates travel with their particles, so when the neighbour lists are
+    rebuilt (a search parameter, -sph_skin, sets that) changes no rate: at a fixed dt, skins 0.06
+    and 0.3 (several times as many rebuilds) and 2 ranks give the same state to round-off, for a
+    fluid and for an elastic solid with artificial stress and hourglass control. Before, every rebuild
+    recomputed the kept rates at the newer density and stress, and the states differed by 1e-5."""
+    cases = [("dambreak2d.yaml", ["-sph_dp", "0.0146", "-sph_dt", "3e-4", "-sph_max_steps", "300"], 0.584, 1000.0),
+             ("oscillating_plate2d.yaml", ["-sph_dp", "0.004", "-sph_dt", "2e-5", "-sph_max_steps", "300"], 0.26, 1000.0)]
+    for name, args, L, rho0 in cases:
+        base = args + ["-sph_end_time", "1", "-sph_output_interval", "10", "-sph_output_format", "hdf5", "-sph_monitor", "0"]
+        res, rebuilds = {}, {}
+        for label, skin, r in (("skin 0.06", "0.06", 1), ("skin 0.3", "0.3", 1), ("skin 0.06, 2 ranks", "0.06", 2)):
+            d = fresh("skin_%s_%d" % (skin, r))
+            s = os.path.join(d, "summary.json")
+            run(case(name) + base + ["-sph_skin", skin, "-sph_output_dir", d, "-sph_summary", s], ranks=r)
+            res[label] = state_by_id(last_h5(d))
+            rebuilds[label] = summary(s)["performance"]["rebuilds"]
+        ids0, x0, v0, r0, t0 = res["skin 0.06"]
+        if not rebuilds["skin 0.06"] > 2 * rebuilds["skin 0.3"]:
+            fail("%s: the skins did not change the rebuilds (%s): the test tests nothing" % (name, rebuilds))
+        for label, (ids, x, v, rho, t) in res.items():
+            if not np.array_equal(ids, ids0) or t != t0:
+                fail("%s, %s: other particles or another final time" % (name, label))
+            dx = np.max(np.abs(x - x0)) / L
+            dv = np.max(np.abs(v - v0)) / max(1e-30, np.max(np.abs(v0)))
+            dr = np.max(np.abs(rho - r0)) / rho0
+            print("%-24s %-20s %4d rebuilds  max |dx|/L %.2e  max |dv|/|v|max %.2e  max |drho|/rho0 %.2e" % (name, label, rebuilds[label], dx, dv, dr))
+            if dx > 1e-12 or dv > 1e-9 or dr > 1e-12:
+                fail("%s, %s differs from skin 0.06 beyond round-off: the trajectory depends on when the lists are rebuilt" % (name, label))
+
+
 def refine_fields(f):
     """(ids, position, mass, level, mother, plastic strain, body, time) of an HDF5 output, by id."""
     with h5py.File(f, "r") as h:
