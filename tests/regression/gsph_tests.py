@@ -468,8 +468,7 @@ def test_cohesive_collapse():
     c = 300 Pa) against the same block without cohesion, at dp = 4 mm to 0.75 s (both at rest by
     then): cohesion keeps a scarp steeper than 60 deg where the cohesionless deposit's slopes stay
     below 30 deg (both over windows of 6 dp: over 3 dp a one- or two-particle step of the
-    cohesionless surface reaches 32-37 deg at -sph_skin 0.08 or 0.12, the face 25 deg at every
-    skin), the run-out is shorter by more than 0.1 m and the failure line steeper by more
+    cohesionless surface counts as a slope, 30.5 deg, where the face is 24 deg), the run-out is shorter by more than 0.1 m and the failure line steeper by more
     than 10 deg; behind the original crest the cohesive surface shows an open tension crack (a notch
     deeper than 1.5 dp in the standing part, gsph-post collapse's surface_notches), the
     cohesionless one none (doc/validation.md 10)."""
