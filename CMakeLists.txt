@@ -8,7 +8,11 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 option(GSPH_BUILD_TESTS "Build the test suite" ON)
-option(GSPH_NATIVE "Compile for the build machine's CPU (-march=native)" OFF)
+# The build machine's instruction set (AVX2, AVX-512): 5-7% off the pair loops on this
+# project's machine (doc/performance.md). Off for a binary that must run on other CPUs (a package).
+# Results differ from a generic build's at round-off only where Eigen's vectorised small-matrix sums
+# take another order (solids); floating-point contraction into FMA is off in every build (below).
+option(GSPH_NATIVE "Compile for the build machine's CPU (-march=native)" ON)
 # A sanitizer build (tools/gsph-build test makes one with clang in build-asan): AddressSanitizer and
 # UndefinedBehaviorSanitizer on every target, every undefined-behaviour report fatal; its test suite
 # is the unit tests, a short MPI regression and, with GSPH_FUZZ (clang's libFuzzer), the fuzz targets.
@@ -80,6 +84,9 @@ target_link_libraries(gsph_objects INTERFACE ${GSPH_MPFR_LIBRARY} ${GSPH_GMP_LIB
 # sqrt and friends inline without the errno branch: no result changes (GSPH reads errno of no math
 # call), a branch less per sqrt in the pair loops
 target_compile_options(gsph_objects PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-fno-math-errno>)
+# no a*b + c contracted into one rounding: GSPH's own loops give the same bits with or without FMA
+# units (a fluid case is bit for bit the same in a native and a generic build)
+target_compile_options(gsph_objects PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-ffp-contract=off>)
 if(GSPH_NATIVE)
   target_compile_options(gsph_objects PRIVATE -march=native)
 endif()

@@ -41,9 +41,9 @@ namespace gsph {
 static inline PetscReal ipow(PetscReal x, PetscInt d) { return d == 2 ? x * x : (d == 3 ? x * x * x : x); }
 
 /* Cubic B-spline M4, support 2h. sigma = 2/3, 10/(7 pi), 1/pi for d = 1, 2, 3.
-   Each kernel splits W and F into a scale that depends on h alone (WScale, FScale) and the shape
-   (WScaled, FScaled): a pair loop whose particles mostly share one h computes the scale once per
-   particle instead of once per pair (a division less per pair), with the same bits as W and F.
+   Each kernel splits W and F into a scale that depends on h alone (WScale, FScale) and the shape, a
+   function of q = r/h (WShape, FShape): a pair loop whose particles mostly share one h computes the
+   scale and 1/h once per particle instead of once per pair (two divisions less per pair).
    D: the dimension where the caller knows it at compile time (0: dim). */
 struct CubicSpline {
   PetscReal sigma;
@@ -53,22 +53,20 @@ struct CubicSpline {
   inline PetscReal WScale(PetscReal h) const { return sigma / ipow(h, D ? D : dim); }
   template <int D = 0>
   inline PetscReal FScale(PetscReal h) const { return sigma / (ipow(h, D ? D : dim) * h * h); }
-  static inline PetscReal WScaled(PetscReal r, PetscReal h, PetscReal s) {
-    const PetscReal q = r / h;
+  static inline PetscReal WShape(PetscReal q, PetscReal s) {
     if (q < 1.0) return s * (1.0 - 1.5 * q * q + 0.75 * q * q * q);
     if (q < 2.0) { const PetscReal t = 2.0 - q; return s * 0.25 * t * t * t; }
     return 0.0;
   }
-  static inline PetscReal FScaled(PetscReal r, PetscReal h, PetscReal s) {
-    const PetscReal q = r / h;
-    if (q < 1.0) return s * (-3.0 + 2.25 * q);
-    if (q < 2.0) { const PetscReal t = 2.0 - q; return -s * 0.75 * t * t / q; }
-    return 0.0;
+  static inline PetscReal FShape(PetscReal q, PetscReal s) {
+    /* both branches computed and selected: in a pair loop q < 1 is a coin toss for the branch predictor */
+    const PetscReal t = 2.0 - q, in = s * (-3.0 + 2.25 * q), out = -s * 0.75 * t * t / q;
+    return q < 1.0 ? in : (q < 2.0 ? out : 0.0);
   }
   template <int D = 0>
-  inline PetscReal W(PetscReal r, PetscReal h) const { return WScaled(r, h, WScale<D>(h)); }
+  inline PetscReal W(PetscReal r, PetscReal h) const { return WShape(r / h, WScale<D>(h)); }
   template <int D = 0>
-  inline PetscReal F(PetscReal r, PetscReal h) const { return FScaled(r, h, FScale<D>(h)); }
+  inline PetscReal F(PetscReal r, PetscReal h) const { return FShape(r / h, FScale<D>(h)); }
 };
 
 /* Wendland C2, support 2h: W = sigma/h^d (1 - q/2)^4 (2q + 1); sigma = 7/(4 pi) (2D), 21/(16 pi) (3D). */
@@ -80,22 +78,20 @@ struct WendlandC2 {
   inline PetscReal WScale(PetscReal h) const { return sigma / ipow(h, D ? D : dim); }
   template <int D = 0>
   inline PetscReal FScale(PetscReal h) const { return -5.0 * sigma / (ipow(h, D ? D : dim) * h * h); }
-  static inline PetscReal WScaled(PetscReal r, PetscReal h, PetscReal s) {
-    const PetscReal q = r / h;
+  static inline PetscReal WShape(PetscReal q, PetscReal s) {
     if (q >= 2.0) return 0.0;
     const PetscReal t = 1.0 - 0.5 * q, t2 = t * t;
     return s * t2 * t2 * (2.0 * q + 1.0);
   }
-  static inline PetscReal FScaled(PetscReal r, PetscReal h, PetscReal s) {
-    const PetscReal q = r / h;
+  static inline PetscReal FShape(PetscReal q, PetscReal s) {
     if (q >= 2.0) return 0.0;
     const PetscReal t = 1.0 - 0.5 * q;
     return s * t * t * t;
   }
   template <int D = 0>
-  inline PetscReal W(PetscReal r, PetscReal h) const { return WScaled(r, h, WScale<D>(h)); }
+  inline PetscReal W(PetscReal r, PetscReal h) const { return WShape(r / h, WScale<D>(h)); }
   template <int D = 0>
-  inline PetscReal F(PetscReal r, PetscReal h) const { return FScaled(r, h, FScale<D>(h)); }
+  inline PetscReal F(PetscReal r, PetscReal h) const { return FShape(r / h, FScale<D>(h)); }
 };
 
 } // namespace gsph

@@ -121,6 +121,15 @@ static void PackNeighbourData(SPH sph, const RecordLayout &lay)
 using FluidSource = gsph::RecordSource<Q_BASE, Q_H>;
 using SolidSource = gsph::RecordSource<0, Q_H>;
 
+/* Monaghan's Pi_ij (see above) with c_ij = cij, rho_ij = rhoij and v_ij . x_ij = ver, its quadratic
+   term where quad: with w = mu_ij/rho_ij = h_ij ver/((r_ij^2 + 0.01 h_ij^2) rho_ij), one division,
+     Pi_ij = w (-alpha c_ij + beta mu_ij),  mu_ij = w rho_ij. */
+static inline PetscReal ArtificialViscosity(PetscReal alpha, PetscReal beta, PetscReal cij, PetscReal rhoij, PetscReal hij, PetscReal ver, PetscReal r2, bool quad)
+{
+  const PetscReal w = hij * ver / ((r2 + 0.01 * hij * hij) * rhoij);
+  return w * (quad ? -alpha * cij + beta * (w * rhoij) : -alpha * cij);
+}
+
 /* The pair sum acc plus gravity and the velocity damping, stored as dv/dt; returns |dv/dt|^2. */
 template <int DIM>
 static inline PetscReal StoreAcceleration(const PetscReal acc[], const PetscReal g[], PetscReal damp, const PetscReal v[], PetscReal dvdt[])
@@ -277,11 +286,9 @@ struct FluidPass {
     const PetscReal  rhoj = qj[Q_RHO], hij = p.hij;
     PetscReal        ver = 0;
     for (PetscInt d = 0; d < DIM; d++) ver += (qi[Q_V + d] - qj[Q_VE + d]) * p.r[d];
-    PetscReal pt = L.pri + qj[Q_PR];
-    if (ver < 0) {
-      const PetscReal mu = hij * ver / (p.r2 + 0.01 * hij * hij);
-      pt += (-alpha * 0.5 * (L.ci + qj[Q_C]) * mu + beta * mu * mu) / (0.5 * (L.rhoi + rhoj));
-    }
+    /* computed for every pair and selected: approaching or not is a coin toss for the branch predictor */
+    const PetscReal Pi = ArtificialViscosity(alpha, beta, 0.5 * (L.ci + qj[Q_C]), 0.5 * (L.rhoi + rhoj), hij, ver, p.r2, true);
+    const PetscReal pt = L.pri + qj[Q_PR] + (ver < 0 ? Pi : 0.0);
     return -qj[Q_M] * pt * p.F;
   }
   void pair(PetscInt, const gsph::Pair<DIM> &p, Local &L) const
@@ -497,10 +504,7 @@ struct SolidPass {
     PetscReal        ver = 0;
     for (PetscInt a = 0; a < DIM; a++) ver += (L.vi[a] - qj[Q_VE + a]) * p.r[a];
     PetscReal Pi = 0;
-    if (ver < 0 || symav) { /* solids: the linear term also damps separating pairs (a viscosity, see above) */
-      const PetscReal mu = hij * ver / (p.r2 + 0.01 * hij * hij);
-      Pi = (-alpha * 0.5 * (L.ci + qj[Q_C]) * mu + (ver < 0 ? beta * mu * mu : 0.0)) / (0.5 * (L.rhoi + rhoj));
-    }
+    if (ver < 0 || symav) Pi = ArtificialViscosity(alpha, beta, 0.5 * (L.ci + qj[Q_C]), 0.5 * (L.rhoi + rhoj), hij, ver, p.r2, ver < 0); /* solids: the linear term also damps separating pairs (a viscosity, see above) */
     PetscReal fn = 0;
     if (aeps > 0) { /* artificial stress, f = W(r)/W(dp) */
       const PetscReal dpij = 0.5 * (qi[lay.dp] + qj[lay.dp]);

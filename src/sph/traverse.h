@@ -84,18 +84,19 @@ struct HasWalls : std::false_type {};
 template <class Pass>
 struct HasWalls<Pass, std::void_t<decltype(Pass::kWalls)>> : std::integral_constant<bool, Pass::kWalls> {};
 
-/* The kernel's scales at particle i's own h (Kernel::FScale, WScale), for the pairs that share it. */
+/* The kernel's scales at particle i's own h (Kernel::FScale, WScale) and 1/h, for the pairs that share it. */
 struct Scales {
-  PetscReal F, W;
+  PetscReal F, W, ih;
 };
 template <int DIM, class Kernel, class Pass>
 static inline Scales ScalesAt(const Kernel &K, bool wantW, PetscReal hi)
 {
-  return Scales{Pass::kF ? K.template FScale<DIM>(hi) : 0.0, wantW ? K.template WScale<DIM>(hi) : 0.0};
+  return Scales{Pass::kF ? K.template FScale<DIM>(hi) : 0.0, wantW ? K.template WScale<DIM>(hi) : 0.0, 1.0 / hi};
 }
 
 /* The pair (i, j) with j = p.j formed if j is inside the support; false: outside. Where h_ij is
-   h_i (the particles share their h), the kernel's scales are i's, computed once for its walk. */
+   h_i (the particles share their h), the kernel's scales and q = r_ij/h_ij are formed with i's,
+   computed once for its walk (a multiplication instead of a division per pair). */
 template <int DIM, class Source, class Kernel, class Pass>
 static inline bool FormPair(const Source &src, const Kernel &K, PetscReal kappa2, bool wantW, const PetscReal *xi, PetscReal hi, const Scales &si, Pair<DIM> &p)
 {
@@ -108,9 +109,10 @@ static inline bool FormPair(const Source &src, const Kernel &K, PetscReal kappa2
   p.hij = 0.5 * (hi + src.h(p.j, p.rec));
   if (p.r2 >= kappa2 * p.hij * p.hij) return false;
   p.rij = PetscSqrtReal(p.r2);
-  const bool own = p.hij == hi;
-  p.F = Pass::kF ? Kernel::FScaled(p.rij, p.hij, own ? si.F : K.template FScale<DIM>(p.hij)) : 0.0;
-  p.W = wantW ? Kernel::WScaled(p.rij, p.hij, own ? si.W : K.template WScale<DIM>(p.hij)) : 0.0;
+  const bool      own = p.hij == hi;
+  const PetscReal q   = own ? p.rij * si.ih : p.rij / p.hij;
+  p.F = Pass::kF ? Kernel::FShape(q, own ? si.F : K.template FScale<DIM>(p.hij)) : 0.0;
+  p.W = wantW ? Kernel::WShape(q, own ? si.W : K.template WScale<DIM>(p.hij)) : 0.0;
   return true;
 }
 

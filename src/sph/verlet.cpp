@@ -138,10 +138,10 @@ static PetscErrorCode TSStep_SPHVerlet(TS ts)
   sph = (SPH)ctx;
   PetscCheck(sph->ndrift == sph->bs - 2 * sph->dim, PetscObjectComm((PetscObject)ts), PETSC_ERR_ARG_WRONGSTATE, "-ts_type %s was chosen after SPHSetUp(): its drift rates have no swarm field", TSSPHVERLET);
   PetscReal *fd;
-  PetscInt   kept = sph->drift_kept, allkept;
-  PetscCall(MPIU_Allreduce(&kept, &allkept, 1, MPIU_INT, MPI_MIN, PetscObjectComm((PetscObject)ts))); /* a recompute is collective: where one rank's changed, all */
   PetscCall(DMSwarmGetField(sph->sw, SPH_FIELD_DRIFT, NULL, NULL, (void **)&fd));
-  if (!allkept) PetscCall(TSSPHVerletDriftRates(sph, t, U, fd));
+  /* the same on every rank: only collective calls clear it (SPHRemoveParticles, SPHAddParticleCopies,
+     the kinetic-damping reset, set-up and the checkpoint's read), and the recompute is collective */
+  if (!sph->drift_kept) PetscCall(TSSPHVerletDriftRates(sph, t, U, fd));
   PetscCall(TSPreStage(ts, t));
   PetscCall(TSSPHVerletHalfDrift(sph, U, dt, PETSC_TRUE, fd)); /* Q^{n+1/2} = Q^n + dt/2 D */
   PetscCall(TSSPHVerletPlace(sph, U, t, t + 0.5 * dt));
