@@ -134,22 +134,27 @@ static void DerivedLocal(SPH sph)
   const PetscInt  *B   = sph->B.data();
   PetscReal       *D   = sph->D.data();
 
-#pragma omp parallel for schedule(static, 256) /* chunks: walls are skipped, and Morton order groups them */
-  for (PetscInt p = 0; p < nt; p++) {
-    const SPHBodyParams *b  = &sph->bparams[B[p]];
-    const PetscReal     *xp = X + (size_t)p * bs;
-    PetscReal           *Dp = D + (size_t)p * sph->nderived;
-    if (b->kind == SPH_BODY_WALL) continue;
-    Dp[1] = xp[2 * dim];
-    Dp[2] = b->c0;
-    for (PetscInt d = 0; d < 3; d++) Dp[3 + d] = d < dim ? xp[dim + d] : 0.0;
-    if (b->kind == SPH_BODY_SOLID) {
-      const PetscReal *sig = xp + SPH_SOFF(dim);
-      for (PetscInt c = 0; c < 6; c++) Dp[6 + c] = sig[c];
-      Dp[0] = -(sig[0] + sig[1] + sig[2]) / 3.0;
-    } else {
-      Dp[0] = SPHTaitPressure(b, xp[2 * dim]);
-      for (PetscInt c = 6; c < sph->nderived; c++) Dp[c] = c < 9 ? -Dp[0] : 0.0;
+#pragma omp parallel
+  {
+    PetscInt a0, na, g0, ng;
+    SPHThreadRangeWithGhosts(sph, nt, &a0, &na, &g0, &ng);
+    for (PetscInt k = 0; k < na + ng; k++) {
+      const PetscInt       p  = k < na ? a0 + k : g0 + k - na;
+      const SPHBodyParams *b  = &sph->bparams[B[p]];
+      const PetscReal     *xp = X + (size_t)p * bs;
+      PetscReal           *Dp = D + (size_t)p * sph->nderived;
+      if (b->kind == SPH_BODY_WALL) continue;
+      Dp[1] = xp[2 * dim];
+      Dp[2] = b->c0;
+      for (PetscInt d = 0; d < 3; d++) Dp[3 + d] = d < dim ? xp[dim + d] : 0.0;
+      if (b->kind == SPH_BODY_SOLID) {
+        const PetscReal *sig = xp + SPH_SOFF(dim);
+        for (PetscInt c = 0; c < 6; c++) Dp[6 + c] = sig[c];
+        Dp[0] = -(sig[0] + sig[1] + sig[2]) / 3.0;
+      } else {
+        Dp[0] = SPHTaitPressure(b, xp[2 * dim]);
+        for (PetscInt c = 6; c < sph->nderived; c++) Dp[c] = c < 9 ? -Dp[0] : 0.0;
+      }
     }
   }
   gsph::WithKernel(sph, [&](auto K, auto Dm) {

@@ -200,11 +200,14 @@ PetscErrorCode SPHHaloUpdateState_Private(SPH sph, const PetscReal *u)
 
   PetscFunctionBegin;
   PetscCall(PetscLogEventBegin(SPH_Halo, 0, 0, 0, 0));
-  if (u != sph->X.data()) { /* a memory-bound copy of the whole owned state: in blocks, by all threads */
-    const ptrdiff_t blk = 1 << 15, nblk = (ptrdiff_t)((nb + blk - 1) / blk);
-    PetscReal      *X   = sph->X.data();
-#pragma omp parallel for schedule(static)
-    for (ptrdiff_t k = 0; k < nblk; k++) std::copy(u + k * blk, u + std::min((size_t)((k + 1) * blk), nb), X + k * blk);
+  if (u != sph->X.data()) { /* a memory-bound copy of the whole owned state: each thread its own particles' */
+    PetscReal *X = sph->X.data();
+#pragma omp parallel
+    {
+      PetscInt p0, p1;
+      SPHThreadRange(sph, sph->nown, &p0, &p1);
+      std::copy(u + (size_t)p0 * sph->bs, u + (size_t)p1 * sph->bs, X + (size_t)p0 * sph->bs);
+    }
   }
   PetscCall(PetscSFBcastBegin(sph->halo, sph->unit_state, u, sph->X.data() + nb, MPI_REPLACE));
   PetscCall(PetscSFBcastEnd(sph->halo, sph->unit_state, u, sph->X.data() + nb, MPI_REPLACE));

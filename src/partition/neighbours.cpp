@@ -474,6 +474,94 @@ static void WallNeighbours(SPH sph)
   }
 }
 
+/* The threads' shares of the owned particles for SPHThreadRange: contiguous ranges of about equal
+   cost, in blocks of 8 particles. A particle's modelled work is its list's length plus a fixed cost
+   (its own rates, the constitutive update), a wall's that fixed cost alone (the solid and fluid pair
+   loops skip walls); a block's cost is its particles' work times the block's factor thr_rate, which
+   the measured times of the pair loops correct (SPHThreadBalance_Private; 1 until measured). The
+   model alone left the bar collapse's kick 1.6 times as long on one thread as on the other: its
+   solids next to the walls also walk their wall neighbours for the reaction, and they are not
+   spread evenly along the Morton order. */
+static inline PetscInt64 ModelledWork(SPH sph, PetscInt i)
+{
+  return 8 + (sph->bparams[sph->B[i]].kind == SPH_BODY_WALL ? 0 : sph->nbr_off[i + 1] - sph->nbr_off[i]);
+}
+
+/* the cost of each block of 8 owned particles; thr_rate sized to the blocks (after a rebuild the
+   blocks hold other particles, mostly the same ones in Morton order) */
+static void BlockCosts(SPH sph, std::vector<double> &cost)
+{
+  const PetscInt n = sph->nown, nb = (n + 7) / 8;
+  sph->thr_rate.resize((size_t)nb, 1.0);
+  cost.assign((size_t)nb, 0.0);
+  for (PetscInt i = 0; i < n; i++) cost[(size_t)i / 8] += (double)ModelledWork(sph, i);
+  for (PetscInt b = 0; b < nb; b++) cost[(size_t)b] *= sph->thr_rate[(size_t)b];
+}
+
+static void ThreadSplitByCost(SPH sph, PetscInt nt)
+{
+  const PetscInt      n = sph->nown;
+  std::vector<double> cost;
+  BlockCosts(sph, cost);
+  double total = 0;
+  for (double c : cost) total += c;
+  sph->thr_split.assign((size_t)nt + 1, n);
+  sph->thr_split[0] = 0;
+  double   acc = 0;
+  PetscInt t   = 1;
+  for (size_t b = 0; b < cost.size() && t < nt; b++) { /* boundaries at multiples of 8: no rate row shared by two threads' cache lines */
+    acc += cost[b];
+    while (t < nt && acc * nt >= total * t) sph->thr_split[t++] = PetscMin(n, (PetscInt)(b + 1) * 8);
+  }
+  sph->thr_time.assign((size_t)nt, 0.0);
+  sph->thr_steps = 0;
+}
+
+/* Between steps, every 8 steps: each thread's measured time in the pair loops (src/sph/traverse.h)
+   against its share's cost corrects the factors of the share's blocks (the time over the cost,
+   relative to the mean), and where the slowest thread took over 3% longer than the mean the shares
+   are split again. The results do not depend on it: per particle the work is the same whichever
+   thread does it. */
+PetscErrorCode SPHThreadBalance_Private(SPH sph)
+{
+  const PetscInt nt = omp_get_max_threads();
+
+  PetscFunctionBegin;
+  if (nt == 1 || sph->thr_split.size() != (size_t)nt + 1 || sph->thr_split[nt] != sph->nown || sph->thr_time.size() != (size_t)nt) PetscFunctionReturn(0);
+  if (++sph->thr_steps < 8) PetscFunctionReturn(0);
+  double tmax = 0, tsum = 0;
+  for (PetscInt t = 0; t < nt; t++) {
+    tmax = std::max(tmax, sph->thr_time[t]);
+    tsum += sph->thr_time[t];
+  }
+  const double imbalance = tsum > 0 ? tmax * nt / tsum : 1.0;
+  if (imbalance > 1.03) {
+    std::vector<double> cost, f((size_t)nt, 1.0);
+    BlockCosts(sph, cost);
+    double fsum = 0;
+    for (PetscInt t = 0; t < nt; t++) {
+      double c = 0;
+      for (PetscInt b = sph->thr_split[t] / 8; b < (sph->thr_split[t + 1] + 7) / 8; b++) c += cost[(size_t)b];
+      f[t] = c > 0 && sph->thr_time[t] > 0 ? sph->thr_time[t] / c : 0.0;
+      fsum += f[t];
+    }
+    for (PetscInt t = 0; t < nt; t++) {
+      const double ft = f[t] > 0 ? f[t] * nt / fsum : 1.0;
+      for (PetscInt b = sph->thr_split[t] / 8; b < (sph->thr_split[t + 1] + 7) / 8; b++) sph->thr_rate[(size_t)b] *= ft;
+    }
+    double rsum = 0; /* factors of mean 1: they stay bounded over a long run */
+    for (double r : sph->thr_rate) rsum += r;
+    if (rsum > 0)
+      for (double &r : sph->thr_rate) r *= (double)sph->thr_rate.size() / rsum;
+    ThreadSplitByCost(sph, nt);
+    PetscCall(PetscInfo(sph, "thread balance: the slowest of %" PetscInt_FMT " threads took %.3f of the mean in the pair loops; shares re-split\n", nt, imbalance));
+  } else {
+    sph->thr_time.assign((size_t)nt, 0.0);
+    sph->thr_steps = 0;
+  }
+  PetscFunctionReturn(0);
+}
+
 PetscErrorCode SPHNeighboursBuild_Private(SPH sph)
 {
   HClass     cls[SPH_NBR_MAX_CLASSES];
@@ -489,6 +577,7 @@ PetscErrorCode SPHNeighboursBuild_Private(SPH sph)
   sph->nbr_nclass     = nc;
   sph->nbr_candidates = cand;
   WallNeighbours(sph);
+  ThreadSplitByCost(sph, omp_get_max_threads());
   PetscCall(PetscLogEventEnd(SPH_Neighbours, 0, 0, 0, 0));
   PetscCall(PetscInfoEnabled(SPH_CLASSID, &info));
   if (info) {

@@ -82,37 +82,42 @@ static void PackNeighbourData(SPH sph, const RecordLayout &lay)
   sph->qcap_peak = std::max(sph->qcap_peak, sph->Q.capacity());
   PetscReal *Q = sph->Q.data();
 
-#pragma omp parallel for schedule(static, 256) /* chunks: solids (artificial stress) and walls cost differently, and Morton order groups them */
-  for (PetscInt p = 0; p < nt; p++) {
-    const PetscReal *x = X + (size_t)p * bs, *Dp = D + (size_t)p * sph->nderived;
-    PetscReal       *q = Q + (size_t)p * stride;
-    for (PetscInt d = 0; d < 3; d++) {
-      q[Q_X + d]  = d < dim ? x[d] : 0.0;
-      q[Q_V + d]  = d < dim ? x[dim + d] : 0.0;
-      q[Q_VE + d] = d < dim ? Dp[3 + d] : 0.0;
-    }
-    q[Q_RHO]  = Dp[1];
-    q[Q_PR]   = lay.vol ? M[p] / Dp[1] : Dp[0] / (Dp[1] * Dp[1]); /* Q_VOL or Q_PR */
-    q[Q_C]    = Dp[2];
-    q[Q_H]    = H[p];
-    q[Q_M]    = M[p];
-    q[Q_KIND] = (PetscReal)sph->bparams[B[p]].kind;
-    q[Q_FRIC] = sph->bparams[B[p]].kind == SPH_BODY_WALL && sph->bparams[B[p]].tan_delta >= 0 ? 1.0 : 0.0; /* a wall with interface friction (SolidPass) */
-    if (lay.solid) {
-      for (PetscInt k = 0; k < 6; k++) q[lay.sig + k] = Dp[6 + k] / (Dp[1] * Dp[1]);
-      q[lay.gsh]     = sph->bparams[B[p]].kind == SPH_BODY_SOLID ? sph->bparams[B[p]].G : 0.0;
-      q[lay.gsh + 1] = 0.0;
-    }
-    if (lay.has_art) { /* solids only: walls and fluids carry no artificial stress */
-      gsph::solid::Voigt6 R = gsph::solid::Voigt6::Zero();
-      if (sph->bparams[B[p]].kind == SPH_BODY_SOLID) R = gsph::solid::ArtificialStress(Eigen::Map<const gsph::solid::Voigt6>(q + lay.sig), sph->art_eps);
-      for (PetscInt k = 0; k < 6; k++) q[lay.art + k] = R(k);
-      q[lay.dp]     = sph->bparams[B[p]].dp;
-      q[lay.dp + 1] = 0.0;
-    }
-    if (lay.has_grad) {
-      for (PetscInt k = 0; k < 9; k++) q[lay.grad + k] = Ug[(size_t)p * 9 + k];
-      for (PetscInt d = 0; d < 3; d++) q[lay.u + d] = d < dim ? x[SPH_UOFF(dim) + d] : 0.0;
+#pragma omp parallel
+  {
+    PetscInt a0, na, g0, ng;
+    SPHThreadRangeWithGhosts(sph, nt, &a0, &na, &g0, &ng);
+    for (PetscInt w = 0; w < na + ng; w++) {
+      const PetscInt   p = w < na ? a0 + w : g0 + w - na;
+      const PetscReal *x = X + (size_t)p * bs, *Dp = D + (size_t)p * sph->nderived;
+      PetscReal       *q = Q + (size_t)p * stride;
+      for (PetscInt d = 0; d < 3; d++) {
+        q[Q_X + d]  = d < dim ? x[d] : 0.0;
+        q[Q_V + d]  = d < dim ? x[dim + d] : 0.0;
+        q[Q_VE + d] = d < dim ? Dp[3 + d] : 0.0;
+      }
+      q[Q_RHO]  = Dp[1];
+      q[Q_PR]   = lay.vol ? M[p] / Dp[1] : Dp[0] / (Dp[1] * Dp[1]); /* Q_VOL or Q_PR */
+      q[Q_C]    = Dp[2];
+      q[Q_H]    = H[p];
+      q[Q_M]    = M[p];
+      q[Q_KIND] = (PetscReal)sph->bparams[B[p]].kind;
+      q[Q_FRIC] = sph->bparams[B[p]].kind == SPH_BODY_WALL && sph->bparams[B[p]].tan_delta >= 0 ? 1.0 : 0.0; /* a wall with interface friction (SolidPass) */
+      if (lay.solid) {
+        for (PetscInt k = 0; k < 6; k++) q[lay.sig + k] = Dp[6 + k] / (Dp[1] * Dp[1]);
+        q[lay.gsh]     = sph->bparams[B[p]].kind == SPH_BODY_SOLID ? sph->bparams[B[p]].G : 0.0;
+        q[lay.gsh + 1] = 0.0;
+      }
+      if (lay.has_art) { /* solids only: walls and fluids carry no artificial stress */
+        gsph::solid::Voigt6 R = gsph::solid::Voigt6::Zero();
+        if (sph->bparams[B[p]].kind == SPH_BODY_SOLID) R = gsph::solid::ArtificialStress(Eigen::Map<const gsph::solid::Voigt6>(q + lay.sig), sph->art_eps);
+        for (PetscInt k = 0; k < 6; k++) q[lay.art + k] = R(k);
+        q[lay.dp]     = sph->bparams[B[p]].dp;
+        q[lay.dp + 1] = 0.0;
+      }
+      if (lay.has_grad) {
+        for (PetscInt k = 0; k < 9; k++) q[lay.grad + k] = Ug[(size_t)p * 9 + k];
+        for (PetscInt d = 0; d < 3; d++) q[lay.u + d] = d < dim ? x[SPH_UOFF(dim) + d] : 0.0;
+      }
     }
   }
 }

@@ -113,19 +113,23 @@ static PetscErrorCode SPHComputeTimeStep(SPH sph, PetscReal *dt)
   PetscCall(DMSwarmGetField(sph->sw, SPH_FIELD_BODY, NULL, NULL, (void **)&B));
   {
     PetscReal l0 = PETSC_MAX_REAL, l1 = PETSC_MAX_REAL, l2 = 0; /* min and max are exact in any order */
-#pragma omp parallel for schedule(static) reduction(min : l0, l1) reduction(max : l2)
-    for (PetscInt i = 0; i < n; i++) {
-      const SPHBodyParams *b = &sph->bparams[B[i]];
-      PetscReal            v2 = 0;
-      for (PetscInt d = 0; d < dim; d++) v2 += X[i * bs + dim + d] * X[i * bs + dim + d];
-      const PetscReal v = PetscSqrtReal(v2);
-      if (b->kind == SPH_BODY_WALL) { /* a moving wall enters the skin condition only */
+#pragma omp parallel reduction(min : l0, l1) reduction(max : l2)
+    {
+      PetscInt i0, i1;
+      SPHThreadRange(sph, n, &i0, &i1);
+      for (PetscInt i = i0; i < i1; i++) {
+        const SPHBodyParams *b = &sph->bparams[B[i]];
+        PetscReal            v2 = 0;
+        for (PetscInt d = 0; d < dim; d++) v2 += X[i * bs + dim + d] * X[i * bs + dim + d];
+        const PetscReal v = PetscSqrtReal(v2);
+        if (b->kind == SPH_BODY_WALL) { /* a moving wall enters the skin condition only */
+          l2 = PetscMax(l2, v);
+          continue;
+        }
+        l0 = PetscMin(l0, H[i] / (b->c0 + v));
+        l1 = PetscMin(l1, H[i]);
         l2 = PetscMax(l2, v);
-        continue;
       }
-      l0                = PetscMin(l0, H[i] / (b->c0 + v));
-      l1                = PetscMin(l1, H[i]);
-      l2                = PetscMax(l2, v);
     }
     loc[0] = l0;
     loc[1] = l1;
@@ -179,14 +183,18 @@ PetscErrorCode SPHPrepareStep_Private(SPH sph)
     PetscCall(SPHComputeTimeStep(sph, &dt));
     PetscCall(DMSwarmGetField(sph->sw, SPH_FIELD_STATE, NULL, NULL, (void **)&state));
     const PetscReal *X0 = sph->X0.data();
-#pragma omp parallel for schedule(static) reduction(max : dmax) /* a max: the same in any order */
-    for (PetscInt p = 0; p < n; p++) {
-      PetscReal d2 = 0, v2 = 0;
-      for (PetscInt d = 0; d < dim; d++) {
-        d2 += (state[p * bs + d] - X0[p * dim + d]) * (state[p * bs + d] - X0[p * dim + d]);
-        v2 += state[p * bs + dim + d] * state[p * bs + dim + d];
+#pragma omp parallel reduction(max : dmax) /* a max: the same in any order */
+    {
+      PetscInt p0, p1;
+      SPHThreadRange(sph, n, &p0, &p1);
+      for (PetscInt p = p0; p < p1; p++) {
+        PetscReal d2 = 0, v2 = 0;
+        for (PetscInt d = 0; d < dim; d++) {
+          d2 += (state[p * bs + d] - X0[p * dim + d]) * (state[p * bs + d] - X0[p * dim + d]);
+          v2 += state[p * bs + dim + d] * state[p * bs + dim + d];
+        }
+        dmax = PetscMax(dmax, PetscSqrtReal(d2) + PetscSqrtReal(v2) * dt);
       }
-      dmax = PetscMax(dmax, PetscSqrtReal(d2) + PetscSqrtReal(v2) * dt);
     }
     PetscCall(DMSwarmRestoreField(sph->sw, SPH_FIELD_STATE, NULL, NULL, (void **)&state));
     PetscCall(MPIU_Allreduce(&dmax, &gmax, 1, MPIU_REAL, MPIU_MAX, PetscObjectComm((PetscObject)sph)));
@@ -194,6 +202,7 @@ PetscErrorCode SPHPrepareStep_Private(SPH sph)
   }
   if (rebuild) PetscCall(SPHRebuild(sph));
   else {
+    PetscCall(SPHThreadBalance_Private(sph));
     PetscCall(DMSwarmGetField(sph->sw, SPH_FIELD_STATE, NULL, NULL, (void **)&state));
     PetscCall(SPHHaloUpdateState_Private(sph, state));
     PetscCall(DMSwarmRestoreField(sph->sw, SPH_FIELD_STATE, NULL, NULL, (void **)&state));
@@ -233,10 +242,14 @@ PetscErrorCode SPHSolidReturn_Private(SPH sph, PetscReal *state)
   PetscFunctionBegin;
   PetscCall(DMSwarmGetLocalSize(sph->sw, &n));
   PetscCall(DMSwarmGetField(sph->sw, SPH_FIELD_BODY, NULL, NULL, (void **)&body));
-#pragma omp parallel for schedule(static)
-  for (PetscInt p = 0; p < n; p++) {
-    const SPHBodyParams *b = &sph->bparams[body[p]];
-    if (b->kind == SPH_BODY_SOLID) gsph::material::Return(b, state + p * sph->bs + SPH_SOFF(sph->dim), state + p * sph->bs + SPH_HOFF(sph->dim));
+#pragma omp parallel
+  {
+    PetscInt p0, p1;
+    SPHThreadRange(sph, n, &p0, &p1);
+    for (PetscInt p = p0; p < p1; p++) {
+      const SPHBodyParams *b = &sph->bparams[body[p]];
+      if (b->kind == SPH_BODY_SOLID) gsph::material::Return(b, state + p * sph->bs + SPH_SOFF(sph->dim), state + p * sph->bs + SPH_HOFF(sph->dim));
+    }
   }
   PetscCall(DMSwarmRestoreField(sph->sw, SPH_FIELD_BODY, NULL, NULL, (void **)&body));
   PetscFunctionReturn(0);
@@ -308,19 +321,23 @@ static PetscErrorCode SPHCheckState(SPH sph)
     }
     return false;
   };
-#pragma omp parallel for schedule(static, 256) reduction(min : bad) reduction(+ : outside)
-  for (PetscInt p = 0; p < n; p++) {
-    const SPHBodyParams *b = &sph->bparams[body[p]];
-    const PetscReal     *u = state + p * bs;
-    PetscBool            ok = PETSC_TRUE;
-    PetscReal            v2 = 0;
-    const SPHBody       *wb = NULL;
-    for (PetscInt k = 0; k < bs; k++)
-      if (!std::isfinite(u[k])) ok = PETSC_FALSE;
-    for (PetscInt d = 0; d < dim; d++) v2 += u[dim + d] * u[dim + d];
-    if (b->kind != SPH_BODY_WALL && (v2 >= b->c0 * b->c0 || !(u[2 * dim] > 0))) ok = PETSC_FALSE;
-    if (!ok && id[p] < bad) bad = id[p];
-    if (outside_tank(p, &wb)) outside++;
+#pragma omp parallel reduction(min : bad) reduction(+ : outside)
+  {
+    PetscInt p0, p1;
+    SPHThreadRange(sph, n, &p0, &p1);
+    for (PetscInt p = p0; p < p1; p++) {
+      const SPHBodyParams *b = &sph->bparams[body[p]];
+      const PetscReal     *u = state + p * bs;
+      PetscBool            ok = PETSC_TRUE;
+      PetscReal            v2 = 0;
+      const SPHBody       *wb = NULL;
+      for (PetscInt k = 0; k < bs; k++)
+        if (!std::isfinite(u[k])) ok = PETSC_FALSE;
+      for (PetscInt d = 0; d < dim; d++) v2 += u[dim + d] * u[dim + d];
+      if (b->kind != SPH_BODY_WALL && (v2 >= b->c0 * b->c0 || !(u[2 * dim] > 0))) ok = PETSC_FALSE;
+      if (!ok && id[p] < bad) bad = id[p];
+      if (outside_tank(p, &wb)) outside++;
+    }
   }
   for (PetscInt p = 0; p < n && (bad != INT64_MAX || outside); p++) {
     const PetscReal *u  = state + p * bs;

@@ -61,6 +61,9 @@ PetscErrorCode SPHCreate(MPI_Comm comm, SPH *out)
   new (&sph->nbr_off) std::vector<PetscInt>();
   new (&sph->nbr_idx) std::vector<PetscInt>();
   new (&sph->nbr_woff) std::vector<PetscInt>();
+  new (&sph->thr_split) std::vector<PetscInt>();
+  new (&sph->thr_time) std::vector<double>();
+  new (&sph->thr_rate) std::vector<double>();
   new (&sph->nbr_widx) std::vector<PetscInt>();
   new (&sph->keys) std::vector<uint64_t>();
   new (&sph->cell_off) std::vector<PetscInt>();
@@ -695,6 +698,9 @@ PetscErrorCode SPHDestroy(SPH *sph)
     (*sph)->nbr_off.~vector<PetscInt>();
     (*sph)->nbr_idx.~vector<PetscInt>();
     (*sph)->nbr_woff.~vector<PetscInt>();
+    (*sph)->thr_split.~vector<PetscInt>();
+    (*sph)->thr_time.~vector<double>();
+    (*sph)->thr_rate.~vector<double>();
     (*sph)->nbr_widx.~vector<PetscInt>();
     (*sph)->keys.~vector<uint64_t>();
     (*sph)->cell_off.~vector<PetscInt>();

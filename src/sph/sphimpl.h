@@ -20,6 +20,7 @@
 #include <petsc/private/petscimpl.h>
 #include "options.h"
 #include <cstdint>
+#include <omp.h>
 #include <string>
 #include <utility>
 #include <vector>
@@ -241,6 +242,9 @@ struct _p_SPH {
   std::vector<PetscInt>  B;   /* body, owned + ghost */
   std::vector<PetscInt>  nbr_off, nbr_idx; /* CSR neighbour lists of owned particles (indices into X) */
   std::vector<PetscInt>  nbr_woff, nbr_widx; /* CSR: the wall particles of each owned particle's list (empty: no wall body) */
+  std::vector<PetscInt>  thr_split; /* the threads' shares of the owned particles, balanced by work (SPHThreadRange) */
+  std::vector<double>    thr_time, thr_rate; /* the pair loops' time of each thread since the last balance; the cost factor of each block of 8 owned particles */
+  PetscInt               thr_steps;          /* steps since the last balance */
   std::vector<uint64_t>  keys; /* Morton keys of owned particles */
   std::vector<PetscInt>  cell_off, cell_idx, tmpi; /* cell list scratch */
   PetscBool  nbr_classes;     /* -sph_neighbour_classes: one cell grid per class of h (partition/neighbours.cpp) */
@@ -299,6 +303,7 @@ PETSC_INTERN PetscErrorCode SPHHaloUpdateState_Private(SPH, const PetscReal *);
 PETSC_INTERN PetscErrorCode SPHHaloUpdateDerived_Private(SPH);
 PETSC_INTERN PetscErrorCode SPHHaloUpdateGradient_Private(SPH);
 PETSC_INTERN PetscErrorCode SPHNeighboursBuild_Private(SPH);         /* partition/neighbours.cpp */
+PETSC_INTERN PetscErrorCode SPHThreadBalance_Private(SPH);          /* partition/neighbours.cpp: the threads' shares, between steps */
 PETSC_INTERN PetscErrorCode SPHComputeDerived_Private(SPH);          /* boundary/wall.cpp */
 PETSC_INTERN PetscErrorCode SPHDerivedCurrent_Private(SPH);          /* boundary/wall.cpp */
 PETSC_INTERN PetscErrorCode SPHRigidBodySetFromOptions_Private(SPH, SPHBody *, PetscInt); /* boundary/rigid.cpp */
@@ -390,6 +395,41 @@ static inline uint64_t SPHCellKey(PetscInt dim, const PetscInt c[3])
   return Spread3((uint64_t)c[0]) | (Spread3((uint64_t)c[1]) << 1) | (Spread3((uint64_t)c[2]) << 2);
 }
 
+/* The owned particles [*i0, *i1) of the calling thread of an OpenMP parallel region over n of them:
+   the split of the list build or the last balance (sph->thr_split: contiguous ranges of equal
+   pair-loop time, in multiples of 8 particles; src/partition/neighbours.cpp) where it was made for
+   this many threads and particles, otherwise equal
+   counts. Every threaded loop over the owned particles takes its share from here, so that a thread
+   touches the same particles' state, records and rates in every loop of every step and their cache
+   lines stay in its core's cache: with the pair loops' dynamic schedule and the other loops' static
+   one each loop moved most lines to the other core (at 2 threads the record pack took 3.9x its
+   CPU time of 1 thread, the drift's pair loop 1.46x). Per particle the work is the same, so the
+   results do not depend on the split. */
+static inline void SPHThreadRange(SPH sph, PetscInt n, PetscInt *i0, PetscInt *i1)
+{
+  const PetscInt nt = omp_get_num_threads(), t = omp_get_thread_num();
+  if (sph->thr_split.size() == (size_t)nt + 1 && sph->thr_split[nt] == n) {
+    *i0 = sph->thr_split[t];
+    *i1 = sph->thr_split[t + 1];
+    return;
+  }
+  const PetscInt c = ((n + nt - 1) / nt + 7) / 8 * 8; /* equal shares, multiples of 8 */
+  *i0 = PetscMin(n, t * c);
+  *i1 = PetscMin(n, (t + 1) * c);
+}
+
+/* The calling thread's share of the owned and ghost particles [0, nt) in a parallel region: its owned
+   ones [*a0, *a0 + *na) by SPHThreadRange and ghosts [*g0, *g0 + *ng) in equal shares; a loop over
+   k < na + ng takes p = k < na ? a0 + k : g0 + k - na. */
+static inline void SPHThreadRangeWithGhosts(SPH sph, PetscInt nt, PetscInt *a0, PetscInt *na, PetscInt *g0, PetscInt *ng)
+{
+  PetscInt       a1;
+  const PetscInt nghost = nt - sph->nown, T = omp_get_num_threads(), t = omp_get_thread_num(), c = (nghost + T - 1) / T;
+  SPHThreadRange(sph, sph->nown, a0, &a1);
+  *na = a1 - *a0;
+  *g0 = sph->nown + PetscMin(nghost, t * c);
+  *ng = sph->nown + PetscMin(nghost, (t + 1) * c) - *g0;
+}
 
 static inline PetscReal SPHTaitPressure(const SPHBodyParams *b, PetscReal rho)
 {

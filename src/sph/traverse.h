@@ -22,7 +22,7 @@
        PetscReal finish(PetscInt i, Local &); // epilogue of i; a value for the sweep's max reduction
      };
 
-   OpenMP threads share the owned particles (dynamic schedule: lists have uneven lengths), each with
+   OpenMP threads share the owned particles (contiguous ranges of equal work, SPHThreadRange), each with
    its own copy of the pass (so a pass holds parameters and output pointers, not shared mutable
    state); a pass writes only particle i's own outputs, so there are no races and no atomics, and 1 or 2 threads
    sum in the same order: the same bits. The neighbour order, and so the summation order, is the
@@ -145,9 +145,11 @@ static inline SweepResult Traverse(SPH sph, const Source src, const Kernel K, co
   {
     /* each thread its own copy of the pass: its parameters are then locals of the loop, which the
        compiler keeps in registers (through a shared reference it reloads them for every pair) */
-    Pass P = pass;
-#pragma omp for schedule(dynamic, 256)
-    for (PetscInt i = 0; i < n; i++) {
+    const double t0 = omp_get_wtime();
+    Pass         P  = pass;
+    PetscInt     i0, i1;
+    SPHThreadRange(sph, n, &i0, &i1); /* the thread's own particles, balanced by time */
+    for (PetscInt i = i0; i < i1; i++) {
       typename Pass::Local L;
       if (!P.begin(i, L)) continue;
       const PetscReal *xi = src.rec(i), hi = src.h(i, xi);
@@ -175,6 +177,7 @@ static inline SweepResult Traverse(SPH sph, const Source src, const Kernel K, co
       const PetscReal v = P.finish(i, L); /* once: PetscMax is a macro that evaluates its arguments twice */
       vmax              = PetscMax(vmax, v);
     }
+    if (sph->thr_time.size() == (size_t)omp_get_num_threads()) sph->thr_time[omp_get_thread_num()] += omp_get_wtime() - t0; /* for SPHThreadBalance_Private */
   }
   return SweepResult{vmax, pairs};
 }

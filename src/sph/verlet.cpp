@@ -63,9 +63,13 @@ static PetscErrorCode TSSPHVerletKick(SPH sph, Vec U, PetscReal dt, Vec F)
   PetscFunctionBegin;
   PetscCall(VecGetArray(U, &u));
   PetscCall(VecGetArrayRead(F, &f)); /* the kick's rates: dv/dt alone, dim a particle */
-#pragma omp parallel for schedule(static)
-  for (PetscInt p = 0; p < n; p++)
-    for (PetscInt d = 0; d < dim; d++) u[(size_t)p * bs + dim + d] += dt * f[(size_t)p * dim + d];
+#pragma omp parallel
+  {
+    PetscInt p0, p1;
+    SPHThreadRange(sph, n, &p0, &p1);
+    for (PetscInt p = p0; p < p1; p++)
+      for (PetscInt d = 0; d < dim; d++) u[(size_t)p * bs + dim + d] += dt * f[(size_t)p * dim + d];
+  }
   PetscCall(VecRestoreArrayRead(F, &f));
   PetscCall(VecRestoreArray(U, &u));
   PetscFunctionReturn(0);
@@ -81,13 +85,17 @@ static PetscErrorCode TSSPHVerletHalfDrift(SPH sph, Vec U, PetscReal dt, PetscBo
 
   PetscFunctionBegin;
   PetscCall(VecGetArray(U, &u));
-#pragma omp parallel for schedule(static)
-  for (PetscInt p = 0; p < n; p++) {
-    PetscScalar *up = u + (size_t)p * bs;
-    if (x && !sph->bparams[B[p]].rigid) /* moving walls are placed by their motion law */
-      for (PetscInt d = 0; d < dim; d++) up[d] += 0.5 * dt * up[dim + d];
-    if (fd)
-      for (PetscInt k = 2 * dim; k < bs; k++) up[k] += 0.5 * dt * fd[(size_t)p * nd + k - 2 * dim];
+#pragma omp parallel
+  {
+    PetscInt p0, p1;
+    SPHThreadRange(sph, n, &p0, &p1);
+    for (PetscInt p = p0; p < p1; p++) {
+      PetscScalar *up = u + (size_t)p * bs;
+      if (x && !sph->bparams[B[p]].rigid) /* moving walls are placed by their motion law */
+        for (PetscInt d = 0; d < dim; d++) up[d] += 0.5 * dt * up[dim + d];
+      if (fd)
+        for (PetscInt k = 2 * dim; k < bs; k++) up[k] += 0.5 * dt * fd[(size_t)p * nd + k - 2 * dim];
+    }
   }
   PetscCall(VecRestoreArray(U, &u));
   PetscCall(PetscLogFlops(2.0 * n * (dim + (fd ? nd : 0))));
