@@ -129,6 +129,47 @@ __attribute__((noinline)) static void WalkWalls(const Source &src, const Kernel 
   }
 }
 
+/* The walk of the owned particles [i0, i1), out of line: its registers are its own, apart from the
+   parallel region's bookkeeping (the share, the timing). */
+template <int DIM, class Source, class Kernel, class Pass>
+__attribute__((noinline)) static SweepResult Sweep(const Source src, const Kernel K, const Pass &pass, PetscInt i0, PetscInt i1, const PetscInt *off, const PetscInt *nb, const PetscInt *woff, const PetscInt *wb, PetscReal kappa2, bool wantW)
+{
+  /* its own copy of the pass: its parameters are then locals of the loop, which the compiler keeps
+     in registers (through a shared reference it reloads them for every pair) */
+  Pass       P    = pass;
+  PetscReal  vmax = Pass::kMax0;
+  PetscInt64 pairs = 0;
+  for (PetscInt i = i0; i < i1; i++) {
+    typename Pass::Local L;
+    if (!P.begin(i, L)) continue;
+    const PetscReal *xi = src.rec(i), hi = src.h(i, xi);
+    const Scales     si = ScalesAt<DIM, Kernel, Pass>(K, wantW, hi);
+    for (PetscInt k = off[i]; k < off[i + 1]; k++) {
+      Pair<DIM> p;
+      p.j = nb[k];
+      if (!P.accept(i, p.j)) continue;
+      if (!FormPair<DIM, Source, Kernel, Pass>(src, K, kappa2, wantW, xi, hi, si, p)) continue;
+      pairs++;
+      P.pair(i, p, L);
+      if constexpr (Pass::kStop) {
+        if (P.done(L)) break;
+      }
+    }
+    if constexpr (HasWalls<Pass>::value) {
+      if (woff && woff[i + 1] > woff[i] && P.walls(i, L)) {
+        /* a copy goes to the out-of-line walk: had L's own address escaped, the compiler would keep
+           it in memory through the main loop, its sums a store-to-load chain (12% of the fluid kick) */
+        typename Pass::Local Lw = L;
+        WalkWalls<DIM, Source, Kernel, Pass>(src, K, kappa2, wantW, wb, woff[i], woff[i + 1], i, P, Lw);
+        L = Lw;
+      }
+    }
+    const PetscReal v = P.finish(i, L); /* once: PetscMax is a macro that evaluates its arguments twice */
+    vmax              = PetscMax(vmax, v);
+  }
+  return SweepResult{vmax, pairs};
+}
+
 template <int DIM, class Source, class Kernel, class Pass>
 static inline SweepResult Traverse(SPH sph, const Source src, const Kernel K, const Pass &pass)
 {
@@ -143,40 +184,12 @@ static inline SweepResult Traverse(SPH sph, const Source src, const Kernel K, co
   if (HasWalls<Pass>::value && sph->nbr_woff.empty()) woff = NULL; /* no wall body */
 #pragma omp parallel reduction(max : vmax) reduction(+ : pairs)
   {
-    /* each thread its own copy of the pass: its parameters are then locals of the loop, which the
-       compiler keeps in registers (through a shared reference it reloads them for every pair) */
     const double t0 = omp_get_wtime();
-    Pass         P  = pass;
     PetscInt     i0, i1;
     SPHThreadRange(sph, n, &i0, &i1); /* the thread's own particles, balanced by time */
-    for (PetscInt i = i0; i < i1; i++) {
-      typename Pass::Local L;
-      if (!P.begin(i, L)) continue;
-      const PetscReal *xi = src.rec(i), hi = src.h(i, xi);
-      const Scales     si = ScalesAt<DIM, Kernel, Pass>(K, wantW, hi);
-      for (PetscInt k = off[i]; k < off[i + 1]; k++) {
-        Pair<DIM> p;
-        p.j = nb[k];
-        if (!P.accept(i, p.j)) continue;
-        if (!FormPair<DIM, Source, Kernel, Pass>(src, K, kappa2, wantW, xi, hi, si, p)) continue;
-        pairs++;
-        P.pair(i, p, L);
-        if constexpr (Pass::kStop) {
-          if (P.done(L)) break;
-        }
-      }
-      if constexpr (HasWalls<Pass>::value) {
-        if (woff && woff[i + 1] > woff[i] && P.walls(i, L)) {
-          /* a copy goes to the out-of-line walk: had L's own address escaped, the compiler would keep
-             it in memory through the main loop, its sums a store-to-load chain (12% of the fluid kick) */
-          typename Pass::Local Lw = L;
-          WalkWalls<DIM, Source, Kernel, Pass>(src, K, kappa2, wantW, wb, woff[i], woff[i + 1], i, P, Lw);
-          L = Lw;
-        }
-      }
-      const PetscReal v = P.finish(i, L); /* once: PetscMax is a macro that evaluates its arguments twice */
-      vmax              = PetscMax(vmax, v);
-    }
+    const SweepResult r = Sweep<DIM, Source, Kernel, Pass>(src, K, pass, i0, i1, off, nb, woff, wb, kappa2, wantW);
+    vmax                = PetscMax(vmax, r.max);
+    pairs += r.pairs;
     if (sph->thr_time.size() == (size_t)omp_get_num_threads()) sph->thr_time[omp_get_thread_num()] += omp_get_wtime() - t0; /* for SPHThreadBalance_Private */
   }
   return SweepResult{vmax, pairs};
