@@ -398,8 +398,8 @@ static inline uint64_t SPHCellKey(PetscInt dim, const PetscInt c[3])
 /* The owned particles [*i0, *i1) of the calling thread of an OpenMP parallel region over n of them:
    the split of the list build or the last balance (sph->thr_split: contiguous ranges of equal
    pair-loop time, in multiples of 8 particles; src/partition/neighbours.cpp) where it was made for
-   this many threads and particles, otherwise equal
-   counts. Every threaded loop over the owned particles takes its share from here, so that a thread
+   this many threads and particles, otherwise equal counts.
+   Every threaded loop over the owned particles takes its share from here, so that a thread
    touches the same particles' state, records and rates in every loop of every step and their cache
    lines stay in its core's cache: with the pair loops' dynamic schedule and the other loops' static
    one each loop moved most lines to the other core (at 2 threads the record pack took 3.9x its
