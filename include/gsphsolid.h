@@ -210,6 +210,35 @@ inline Mat3 HookeStressRate(const Mat3 &sigma, const Mat3 &L, const ElasticParam
   return r + JaumannSpinTerms(sigma, Spin(L));
 }
 
+/* The same rate on Voigt arrays (sig, r: [xx, yy, zz, xy, yz, xz]), written out: the solver forms it
+   for every solid particle twice a step, where the tensor form's 3x3 products and packing cost
+   three times the arithmetic. With W antisymmetric (w_xy = W_01, w_yz = W_12, w_xz = W_02) and
+   sigma symmetric, W sigma - sigma W = M + M^T with M = W sigma, so
+     J_xx = 2 (w_xy s_xy + w_xz s_xz),  J_yy = 2 (w_yz s_yz - w_xy s_xy),  J_zz = -2 (w_xz s_xz + w_yz s_yz),
+     J_xy = w_xy (s_yy - s_xx) + w_xz s_yz + w_yz s_xz,
+     J_yz = w_yz (s_zz - s_yy) - w_xy s_xz - w_xz s_xy,
+     J_xz = w_xz (s_zz - s_xx) + w_xy s_yz - w_yz s_xy.
+   Equal to HookeStressRate to rounding (tests/unit/test_solid.cpp). D is returned in d (Voigt)
+   for the plastic part. */
+inline void HookeStressRateVoigt(const double sig[6], const Mat3 &L, const ElasticParams &el, double r[6], double d[6])
+{
+  d[0] = L(0, 0);
+  d[1] = L(1, 1);
+  d[2] = L(2, 2);
+  d[3] = 0.5 * (L(0, 1) + L(1, 0));
+  d[4] = 0.5 * (L(1, 2) + L(2, 1));
+  d[5] = 0.5 * (L(0, 2) + L(2, 0));
+  const double wxy = 0.5 * (L(0, 1) - L(1, 0)), wyz = 0.5 * (L(1, 2) - L(2, 1)), wxz = 0.5 * (L(0, 2) - L(2, 0));
+  const double sxx = sig[0], syy = sig[1], szz = sig[2], sxy = sig[3], syz = sig[4], sxz = sig[5];
+  const double g2 = 2.0 * el.G, lt = el.lambda * (d[0] + d[1] + d[2]);
+  r[0] = g2 * d[0] + lt + 2.0 * (wxy * sxy + wxz * sxz);
+  r[1] = g2 * d[1] + lt + 2.0 * (wyz * syz - wxy * sxy);
+  r[2] = g2 * d[2] + lt - 2.0 * (wxz * sxz + wyz * syz);
+  r[3] = g2 * d[3] + wxy * (syy - sxx) + wxz * syz + wyz * sxz;
+  r[4] = g2 * d[4] + wyz * (szz - syy) - wxy * sxz - wxz * sxy;
+  r[5] = g2 * d[5] + wxz * (szz - sxx) + wxy * syz - wyz * sxy;
+}
+
 /* ---------------------------------------------------------------------------------------------
    Drucker-Prager, elastic-perfectly plastic, after Bui et al. (2008), tension positive:
      f(sigma) = alpha_phi I1 + sqrt(J2) - k_c,   I1 = tr(sigma),  J2 = s:s/2,  s = dev(sigma),
@@ -338,6 +367,27 @@ inline Mat3 DruckerPragerStressRate(const Mat3 &sigma, const Mat3 &L, const Elas
   rate -= ld * (el.G / q) * s;
   rate.diagonal().array() -= ld * 3.0 * dp.alpha_psi * el.K;
   return rate;
+}
+
+/* The same rate on Voigt arrays (sig, r as HookeStressRateVoigt), without tensors; returns
+   lambda_dot. Equal to DruckerPragerStressRate to rounding (tests/unit/test_solid.cpp). */
+inline double DruckerPragerStressRateVoigt(const double sig[6], const Mat3 &L, const ElasticParams &el, const DruckerPragerParams &dp, double r[6], double yield_tol = kYieldSurfaceTol)
+{
+  double d[6];
+  HookeStressRateVoigt(sig, L, el, r, d);
+  const double I1 = sig[0] + sig[1] + sig[2], m = I1 / 3.0;
+  const double s[6] = {sig[0] - m, sig[1] - m, sig[2] - m, sig[3], sig[4], sig[5]};
+  const double q    = std::sqrt(0.5 * (s[0] * s[0] + s[1] * s[1] + s[2] * s[2]) + s[3] * s[3] + s[4] * s[4] + s[5] * s[5]);
+  if (!(q > 0.0)) return 0.0;
+  const double f = dp.alpha_phi * I1 + q - dp.k_c;
+  if (f < -yield_tol * (dp.alpha_phi * std::fabs(I1) + q + dp.k_c)) return 0.0;
+  const double sd  = s[0] * d[0] + s[1] * d[1] + s[2] * d[2] + 2.0 * (s[3] * d[3] + s[4] * d[4] + s[5] * d[5]); /* s:D */
+  const double num = 3.0 * dp.alpha_phi * el.K * (d[0] + d[1] + d[2]) + (el.G / q) * sd;
+  const double ld  = num / (9.0 * dp.alpha_phi * dp.alpha_psi * el.K + el.G);
+  if (!(ld > 0.0)) return 0.0;
+  const double gs = ld * (el.G / q), vol = ld * 3.0 * dp.alpha_psi * el.K;
+  for (int c = 0; c < 6; c++) r[c] -= gs * s[c] + (c < 3 ? vol : 0.0);
+  return ld;
 }
 
 /* ---------------------------------------------------------------------------------------------

@@ -3,7 +3,7 @@
    (2008), IJNAMG 32:1537, tension positive:
      f = alpha_phi I1 + sqrt(J2) - k_c,  g = alpha_psi I1 + sqrt(J2)  (non-associated for psi < phi),
    the continuum stress rate with the plastic multiplier of the consistency condition
-   (include/gsphsolid.h, DruckerPragerStressRate), and after every stress update the return of
+   (include/gsphsolid.h, DruckerPragerStressRateVoigt), and after every stress update the return of
    Bui 2008: tension cracking back to the apex and stress scaling back onto the cone
    (ReturnToYieldSurfaceVoigt). The cone is matched to Mohr-Coulomb (c, phi, psi): in plane strain
    (the default in 2D) alpha_phi = tan phi / sqrt(9 + 12 tan^2 phi), k_c = 3 c / sqrt(9 + 12 tan^2 phi);
@@ -38,10 +38,7 @@ struct DruckerPrager {
   static void      InitialState(const Params &, const double[6], double *hist) { hist[0] = 0.0; }
   static inline void Rates(const Params &p, const double sig[6], const double *, const Mat3 &L, double dsig[6], double *dhist)
   {
-    using namespace solid;
-    double lam = 0;
-    Eigen::Map<Voigt6> ms(dsig);
-    ms = FromTensor(DruckerPragerStressRate(ToTensor(Eigen::Map<const Voigt6>(sig)), L, p.el, p.dp, lam));
+    const double lam = solid::DruckerPragerStressRateVoigt(sig, L, p.el, p.dp, dsig);
     /* plastic strain rate lam (alpha_psi dI1/dsigma + s/(2 sqrt(J2))): its deviatoric part has
        norm lam/sqrt(2), so the equivalent rate sqrt(2/3 e_p:e_p) is lam/sqrt(3) */
     dhist[0] = lam / PetscSqrtReal(3.0);

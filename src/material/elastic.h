@@ -28,9 +28,8 @@ struct Elastic {
   static void      InitialState(const Params &, const double[6], double *) {}
   static inline void Rates(const Params &p, const double sig[6], const double *, const Mat3 &L, double dsig[6], double *)
   {
-    using namespace solid;
-    Eigen::Map<Voigt6> ms(dsig);
-    ms = FromTensor(HookeStressRate(ToTensor(Eigen::Map<const Voigt6>(sig)), L, p.el));
+    double d[6];
+    solid::HookeStressRateVoigt(sig, L, p.el, dsig, d);
   }
   static inline void Return(const Params &, double[6], double *) {}
   /* strength reduction (c/F, tan(phi)/F): an elastic solid has no strength to reduce */

@@ -38,9 +38,8 @@ struct MohrCoulomb {
   static void           InitialState(const Params &, const double[6], double *hist) { hist[0] = hist[1] = 0.0; }
   static inline void    Rates(const Params &p, const double sig[6], const double *, const Mat3 &L, double dsig[6], double *dhist)
   {
-    using namespace solid;
-    Eigen::Map<Voigt6> ms(dsig);
-    ms = FromTensor(HookeStressRate(ToTensor(Eigen::Map<const Voigt6>(sig)), L, p.el));
+    double d[6];
+    solid::HookeStressRateVoigt(sig, L, p.el, dsig, d);
     dhist[0] = dhist[1] = 0.0; /* both change in the return */
   }
   static inline void Return(const Params &p, double sig[6], double *hist)

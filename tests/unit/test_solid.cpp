@@ -576,6 +576,63 @@ TEST(SolidDruckerPrager, RateConsistencyAndFlowRule)
 /* A forward-Euler step of the elastic-plastic rate from the surface, then the return: the state
    ends ON the surface. (The consistent rate is tangent to the cone and sqrt(J2) is convex, so the
    trial state is outside by O(dt^2) and the return brings it back exactly.) */
+/* The solver's Voigt stress rates (written out, no tensors) equal the tensor forms above, which the
+   tests before check against Lame's form, rigid rotation, consistency and the flow rule: Hooke with
+   the Jaumann terms for any velocity gradient (spin included), Drucker-Prager on plastically loading,
+   unloading and inside states, with the same lambda_dot. */
+TEST(SolidDruckerPrager, StressRateVoigtMatchesTensor)
+{
+  std::mt19937_64                        g(31);
+  std::uniform_real_distribution<double> U(0.0, 1.0);
+  double                                 worst = 0;
+  long                                   n_plastic = 0, n_elastic = 0;
+  auto check = [&](const Mat3 &ref, const double r[6], double scale) {
+    const double e = (ToTensor(Eigen::Map<const Voigt6>(r)) - ref).cwiseAbs().maxCoeff() / scale;
+    worst          = std::max(worst, e);
+    return e;
+  };
+  for (int k = 0; k < 20000; k++) {
+    /* Hooke: a general state and a general (non-symmetric) velocity gradient */
+    const ElasticParams el    = Elastic(1e6 * std::pow(10.0, 3 * U(g)), -0.5 + 0.99 * U(g));
+    const Mat3          sigma = RandomSymmetric(g, 1e5);
+    Mat3                L;
+    for (int i = 0; i < 9; i++) L(i / 3, i % 3) = 2 * U(g) - 1;
+    if (k % 3 == 0) L.row(2).setZero(), L.col(2).setZero(); /* plane strain */
+    const Voigt6 sv = FromTensor(sigma);
+    double       r[6], d[6];
+    HookeStressRateVoigt(sv.data(), L, el, r, d);
+    const double scale = (2 * el.G + std::fabs(el.lambda)) * L.norm() + sigma.norm() * L.norm();
+    ASSERT_LE(check(HookeStressRate(sigma, L, el), r, scale), 1e-14) << "k " << k;
+    ASSERT_LE((ToTensor(Eigen::Map<const Voigt6>(d)) - StrainRate(L)).cwiseAbs().maxCoeff(), 1e-15 * L.norm());
+    /* Drucker-Prager: on the cone, loading or unloading, and the same state pulled inside */
+    PlasticCase pc;
+    if (!RandomPlasticCase(g, pc)) continue;
+    for (int variant = 0; variant < 3; variant++) {
+      Mat3 sg = pc.sigma, Lg = variant == 1 ? Mat3(-pc.L) : pc.L;
+      if (variant == 2) sg.diagonal().array() -= 0.5 * DruckerPragerScale(pc.sigma, pc.dp) / std::max(pc.dp.alpha_phi, 1e-3); /* inside */
+      double       ld;
+      const Mat3   ref = DruckerPragerStressRate(sg, Lg, pc.el, pc.dp, ld);
+      const Voigt6 v   = FromTensor(sg);
+      const double ldv = DruckerPragerStressRateVoigt(v.data(), Lg, pc.el, pc.dp, r);
+      const double sc  = (2 * pc.el.G + std::fabs(pc.el.lambda) + 3 * pc.el.K) * Lg.norm() + sg.norm() * Lg.norm();
+      /* the size of lambda_dot's terms: a loading state near neutral loading may land either side */
+      const double Dn  = StrainRate(Lg).norm();
+      const double lds = (3 * pc.dp.alpha_phi * pc.el.K * std::sqrt(3.0) + std::sqrt(2.0) * pc.el.G) * Dn / (9 * pc.dp.alpha_phi * pc.dp.alpha_psi * pc.el.K + pc.el.G);
+      ASSERT_LE(std::fabs(ldv - ld), 1e-13 * lds) << "k " << k << " variant " << variant;
+      if (std::fabs(ld) > 1e-10 * lds) {
+        ASSERT_EQ(ldv > 0, ld > 0) << "k " << k << " variant " << variant;
+        ASSERT_LE(check(ref, r, sc), 1e-13) << "k " << k << " variant " << variant;
+      } else {
+        ASSERT_LE(check(ref, r, sc), 1e-9) << "k " << k << " variant " << variant; /* lambda_dot's share is below that */
+      }
+      (ld > 0 ? n_plastic : n_elastic)++;
+    }
+  }
+  EXPECT_GT(n_plastic, 1000);
+  EXPECT_GT(n_elastic, 1000);
+  RecordProperty("worst_relative_error", Fmt(worst));
+}
+
 TEST(SolidDruckerPrager, PlasticStepStaysOnSurface)
 {
   std::mt19937_64 g(22);
