@@ -502,10 +502,18 @@ struct SolidPass {
   /* the pair's stress, artificial viscosity and artificial stress acceleration of i */
   void Momentum(const gsph::Pair<DIM> &p, const Local &L, PetscReal ai[3]) const
   {
+    PetscReal t[3];
+    MomentumTerm(p, L, t);
+    for (PetscInt a = 0; a < DIM; a++) ai[a] = p.rec[Q_M] * t[a];
+  }
+  /* the same over m_j: (S_i + S_j + f^n (R_i + R_j) - Pi I) x_ij F_ij, S = sigma/rho^2, symmetric in
+     i and j but for x_ij, so m_i a_ij = -m_j a_ji */
+  void MomentumTerm(const gsph::Pair<DIM> &p, const Local &L, PetscReal t[3]) const
+  {
     /* Voigt index of the tensor component (a, b): xx yy zz xy yz xz */
     static const int vi[3][3] = {{0, 3, 5}, {3, 1, 4}, {5, 4, 2}};
     const PetscReal *qi = L.qi, *qj = p.rec;
-    const PetscReal  hij = p.hij, Fij = p.F, mj = qj[Q_M], rhoj = qj[Q_RHO];
+    const PetscReal  hij = p.hij, Fij = p.F, rhoj = qj[Q_RHO];
     PetscReal        ver = 0;
     for (PetscInt a = 0; a < DIM; a++) ver += (L.vi[a] - qj[Q_VE + a]) * p.r[a];
     PetscReal Pi = 0;
@@ -518,7 +526,80 @@ struct SolidPass {
     for (PetscInt a = 0; a < DIM; a++) {
       PetscReal sr = -Pi * p.r[a];
       for (PetscInt b = 0; b < DIM; b++) sr += (qi[lay.sig + vi[a][b]] + qj[lay.sig + vi[a][b]] + (aeps > 0 ? fn * (qi[lay.art + vi[a][b]] + qj[lay.art + vi[a][b]]) : 0.0)) * p.r[b];
-      ai[a] = mj * sr * Fij;
+      t[a] = sr * Fij;
+    }
+  }
+  /* The kick and the drift take a pair once inside a block (traverse.h, kSym). The kick's momentum
+     terms are antisymmetric (above), and so is the hourglass force, m_j xi (G_i + G_j)/(rho_i rho_j)
+     F_ij d_ij with d_ji = -d_ij. The drift's terms share T = (v_j - v_i) (x) x_ij F_ij and
+     R = x_ij (x) x_ij F_ij: L_i += V_j T, L_j += V_i T, G_i -= V_j R, G_j -= V_i R, and the density
+     rates m_j and m_i times -tr T. Walls keep their pairs one-sided (their rates are not formed). */
+  static constexpr bool kSym = PHASE == SPH_RATES_KICK || PHASE == SPH_RATES_DRIFT;
+  struct Sym {
+    PetscReal a[3], L[DIM][DIM], G[DIM][DIM], drho;
+    void      zero()
+    {
+      if constexpr (PHASE == SPH_RATES_KICK) a[0] = a[1] = a[2] = 0;
+      else {
+        for (PetscInt x = 0; x < DIM; x++)
+          for (PetscInt y = 0; y < DIM; y++) L[x][y] = G[x][y] = 0;
+        drho = 0;
+      }
+    }
+  };
+  bool symmetric(const PetscReal *qj) const { return qj[Q_KIND] != (PetscReal)SPH_BODY_WALL; }
+  void addSym(Local &L, const Sym &si) const
+  {
+    if constexpr (PHASE == SPH_RATES_KICK) {
+      for (PetscInt a = 0; a < DIM; a++) L.acc[a] += si.a[a];
+    } else {
+      for (PetscInt a = 0; a < DIM; a++)
+        for (PetscInt b = 0; b < DIM; b++) {
+          L.L[a][b] += si.L[a][b];
+          L.G[a][b] += si.G[a][b];
+        }
+      L.drho += si.drho;
+    }
+  }
+  void pairSym(PetscInt, const gsph::Pair<DIM> &p, Local &L, Sym &sj) const
+  {
+    const PetscReal *qi = L.qi, *qj = p.rec;
+    const PetscReal  mi = qi[Q_M], mj = qj[Q_M];
+    if constexpr (PHASE == SPH_RATES_DRIFT) {
+      const PetscReal Vi = RecordVolume<PHASE>(qi), Vj = RecordVolume<PHASE>(qj);
+      PetscReal       vr = 0;
+      for (PetscInt a = 0; a < DIM; a++) {
+        const PetscReal dv = qj[Q_V + a] - L.vi[a];
+        vr -= dv * p.r[a];
+        for (PetscInt b = 0; b < DIM; b++) {
+          const PetscReal T = dv * p.r[b] * p.F;
+          L.L[a][b] += Vj * T;
+          sj.L[a][b] += Vi * T;
+          if (correct) {
+            const PetscReal R = p.r[a] * p.r[b] * p.F;
+            L.G[a][b] -= Vj * R;
+            sj.G[a][b] -= Vi * R;
+          }
+        }
+      }
+      L.drho += mj * vr * p.F;
+      sj.drho += mi * vr * p.F;
+      return;
+    }
+    PetscReal t[3];
+    MomentumTerm(p, L, t);
+    if (xi > 0 && L.bi->kind == SPH_BODY_SOLID && qj[Q_KIND] == (PetscReal)SPH_BODY_SOLID) {
+      const PetscReal *Hi = qi + lay.grad, *Hj = qj + lay.grad, *uj = qj + lay.u;
+      const PetscReal  s = xi * (L.bi->G + qj[lay.gsh]) / (L.rhoi * qj[Q_RHO]) * p.F;
+      for (PetscInt a = 0; a < DIM; a++) {
+        PetscReal e = L.ui[SPH_UOFF(DIM) + a] - uj[a];
+        for (PetscInt b = 0; b < DIM; b++) e -= 0.5 * (Hi[3 * a + b] + Hj[3 * a + b]) * p.r[b];
+        t[a] += s * e;
+      }
+    }
+    for (PetscInt a = 0; a < DIM; a++) {
+      L.acc[a] += mj * t[a];
+      sj.a[a] -= mi * t[a];
     }
   }
   void pair(PetscInt, const gsph::Pair<DIM> &p, Local &L) const

@@ -170,6 +170,7 @@ PetscErrorCode SPHPrepareStep_Private(SPH sph)
 
   PetscFunctionBegin;
   if (sph->prepared) PetscFunctionReturn(0);
+  sph->dt_next = -1;
   PetscCall(DMSwarmGetLocalSize(sph->sw, &n));
   if (!rebuild && sph->amax < 0) rebuild = PETSC_TRUE; /* no acceleration known yet to bound the step's motion */
   if (!rebuild) {
@@ -199,6 +200,7 @@ PetscErrorCode SPHPrepareStep_Private(SPH sph)
     PetscCall(DMSwarmRestoreField(sph->sw, SPH_FIELD_STATE, NULL, NULL, (void **)&state));
     PetscCall(MPIU_Allreduce(&dmax, &gmax, 1, MPIU_REAL, MPIU_MAX, PetscObjectComm((PetscObject)sph)));
     rebuild = (PetscBool)(gmax + sph->amax * dt * dt > 0.5 * sph->skin * sph->kernel.kappa * sph->hmax);
+    if (!rebuild) sph->dt_next = dt; /* the state stays as it is: SPHStep's step is this one */
   }
   if (rebuild) PetscCall(SPHRebuild(sph));
   else {
@@ -211,7 +213,10 @@ PetscErrorCode SPHPrepareStep_Private(SPH sph)
     PetscInt64 nsplit;
     sph->refine_checked = sph->step;
     PetscCall(SPHRefineApply_Private(sph, &nsplit));
-    if (nsplit) PetscCall(SPHRebuild(sph));
+    if (nsplit) {
+      PetscCall(SPHRebuild(sph));
+      sph->dt_next = -1;
+    }
   }
   sph->prepared        = PETSC_TRUE;
   sph->derived_current = PETSC_FALSE;
@@ -406,8 +411,13 @@ PetscErrorCode SPHStep(SPH sph)
      one another: refuse it */
   PetscCheck(!SPHEndReached(sph), PetscObjectComm((PetscObject)sph), PETSC_ERR_ARG_WRONGSTATE, "SPHStep at t = %.10g s, step %" PetscInt_FMT ": the end time -sph_end_time %g s is reached (raise it to go on)", (double)sph->time, sph->step, (double)sph->end_time);
   if (sph->step == 0 && !sph->restart_file[0]) PetscCall(SPHMonitorCall(sph)); /* once after set-up, with step 0 */
-  PetscCall(SPHPrepareStep_Private(sph));
-  PetscCall(SPHComputeTimeStep(sph, &sph->dt));
+  {
+    const PetscBool was = sph->prepared; /* prepared before: its step may be stale */
+    PetscCall(SPHPrepareStep_Private(sph));
+    if (!was && sph->dt_next > 0) sph->dt = sph->dt_next; /* computed by the skin test from this state */
+    else PetscCall(SPHComputeTimeStep(sph, &sph->dt));
+    sph->dt_next = -1;
+  }
   if (sph->time + sph->dt > sph->end_time) sph->dt = PetscMax(sph->end_time - sph->time, PETSC_SMALL * sph->dt);
   PetscCall(SPHStateVecGet(sph, &U));
   if (sph->friction && sph->step == 0 && !sph->restart_file[0]) PetscCall(SPHFrictionInitialise(sph, U));

@@ -221,6 +221,7 @@ struct _p_SPH {
   DM        sw;
   TS        ts;
   PetscReal time, dt, amax;
+  PetscReal dt_next; /* the step the skin test of SPHPrepareStep_Private computed (SPHStep takes it; < 0: none) */
   PetscInt  step;
   PetscInt  nlocal_ts;        /* local size the TS work vectors were made for (-1 none) */
   Vec       Ustate;           /* the Vec the state field is placed in for a step (src/sph/solve.cpp); NULL: none yet */
@@ -397,14 +398,19 @@ static inline uint64_t SPHCellKey(PetscInt dim, const PetscInt c[3])
 
 /* The owned particles [*i0, *i1) of the calling thread of an OpenMP parallel region over n of them:
    the split of the list build or the last balance (sph->thr_split: contiguous ranges of equal
-   pair-loop time, in multiples of 8 particles; src/partition/neighbours.cpp) where it was made for
-   this many threads and particles, otherwise equal counts.
+   pair-loop time, in multiples of SPH_PAIR_BLOCK particles; src/partition/neighbours.cpp) where it
+   was made for this many threads and particles, otherwise equal counts.
    Every threaded loop over the owned particles takes its share from here, so that a thread
    touches the same particles' state, records and rates in every loop of every step and their cache
    lines stay in its core's cache: with the pair loops' dynamic schedule and the other loops' static
    one each loop moved most lines to the other core (at 2 threads the record pack took 3.9x its
    CPU time of 1 thread, the drift's pair loop 1.46x). Per particle the work is the same, so the
    results do not depend on the split. */
+/* The blocks of owned particles [k SPH_PAIR_BLOCK, (k + 1) SPH_PAIR_BLOCK) inside which a pass with
+   Pass::kSym takes each pair once (src/sph/traverse.h). The threads' shares start at multiples of
+   it, so the blocks, and the summation order, do not depend on the number of threads or the split. */
+#define SPH_PAIR_BLOCK 256
+
 static inline void SPHThreadRange(SPH sph, PetscInt n, PetscInt *i0, PetscInt *i1)
 {
   const PetscInt nt = omp_get_num_threads(), t = omp_get_thread_num();
@@ -413,7 +419,7 @@ static inline void SPHThreadRange(SPH sph, PetscInt n, PetscInt *i0, PetscInt *i
     *i1 = sph->thr_split[t + 1];
     return;
   }
-  const PetscInt c = ((n + nt - 1) / nt + 7) / 8 * 8; /* equal shares, multiples of 8 */
+  const PetscInt c = ((n + nt - 1) / nt + SPH_PAIR_BLOCK - 1) / SPH_PAIR_BLOCK * SPH_PAIR_BLOCK; /* equal shares, whole blocks */
   *i0 = PetscMin(n, t * c);
   *i1 = PetscMin(n, (t + 1) * c);
 }

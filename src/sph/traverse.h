@@ -22,11 +22,24 @@
        PetscReal finish(PetscInt i, Local &); // epilogue of i; a value for the sweep's max reduction
      };
 
+   A pass whose pair terms are antisymmetric (m_i a_ij = -m_j a_ji: the kick's momentum) may take
+   each pair once where both particles lie in the same block of SPH_PAIR_BLOCK owned particles
+   (Pass::kSym, optional):
+       static constexpr bool kSym;
+       struct Sym { void zero(); ... };               // j's sums from the pairs its block's earlier particles took
+       bool symmetric(const PetscReal *rec_j) const;  // j takes its pairs once (as i does: begin() true)
+       void pairSym(PetscInt i, const Pair<DIM> &, Local &, Sym &sj);  // i's share into Local, j's into sj
+       void addSym(Local &, const Sym &si);           // i's Sym into its sums, after its own walk
+   The lower index takes the pair and the higher skips it before any geometry. Pairs across blocks,
+   with ghosts and with particles that are not symmetric() stay one-sided.
+
    OpenMP threads share the owned particles (contiguous ranges of equal work, SPHThreadRange), each with
    its own copy of the pass (so a pass holds parameters and output pointers, not shared mutable
-   state); a pass writes only particle i's own outputs, so there are no races and no atomics, and 1 or 2 threads
+   state); a pass writes only particle i's own outputs (with kSym also the sums of its thread's
+   current block, on the walk's stack), so there are no races and no atomics, and 1 or 2 threads
    sum in the same order: the same bits. The neighbour order, and so the summation order, is the
-   Verlet list's.
+   Verlet list's; with kSym a particle's sum is its own walk's, then its block's earlier particles'
+   shares in their order.
 */
 #ifndef GSPH_TRAVERSE_H
 #define GSPH_TRAVERSE_H
@@ -79,6 +92,22 @@ struct SweepResult {
    list's order) inside the support go to pairWall(), then finish() runs. The kick uses it for the
    reaction on the walls: a wall branch in the main loop, even never taken, cost 6% of the 3D soil
    kick (register pressure), and a second scan of the whole list as much again. */
+template <class Pass, class = void>
+struct HasSym : std::false_type {};
+template <class Pass>
+struct HasSym<Pass, std::void_t<decltype(Pass::kSym)>> : std::integral_constant<bool, Pass::kSym> {};
+/* Pass::Sym where the pass takes pairs once, otherwise nothing */
+template <class Pass, bool>
+struct SymOf {
+  struct type {
+    void zero() {}
+  };
+};
+template <class Pass>
+struct SymOf<Pass, true> {
+  using type = typename Pass::Sym;
+};
+
 template <class Pass, class = void>
 struct HasWalls : std::false_type {};
 template <class Pass>
@@ -136,10 +165,20 @@ __attribute__((noinline)) static SweepResult Sweep(const Source src, const Kerne
 {
   /* its own copy of the pass: its parameters are then locals of the loop, which the compiler keeps
      in registers (through a shared reference it reloads them for every pair) */
-  Pass       P    = pass;
-  PetscReal  vmax = Pass::kMax0;
-  PetscInt64 pairs = 0;
+  Pass           P    = pass;
+  PetscReal      vmax = Pass::kMax0;
+  PetscInt64     pairs = 0;
+  constexpr bool sym = HasSym<Pass>::value;
+  typename SymOf<Pass, sym>::type acc[sym ? SPH_PAIR_BLOCK : 1]; /* kSym: the shares of the block's particles from its earlier ones */
+  PetscInt       b0 = i0, b1 = i0; /* kSym: the block of i, [b0, b1) */
   for (PetscInt i = i0; i < i1; i++) {
+    if constexpr (sym) {
+      if (i >= b1) {
+        b0 = i;
+        b1 = PetscMin(i1, (i / SPH_PAIR_BLOCK + 1) * SPH_PAIR_BLOCK);
+        for (PetscInt k = 0; k < b1 - b0; k++) acc[k].zero();
+      }
+    }
     typename Pass::Local L;
     if (!P.begin(i, L)) continue;
     const PetscReal *xi = src.rec(i), hi = src.h(i, xi);
@@ -148,13 +187,28 @@ __attribute__((noinline)) static SweepResult Sweep(const Source src, const Kerne
       Pair<DIM> p;
       p.j = nb[k];
       if (!P.accept(i, p.j)) continue;
+      bool once = false;
+      if constexpr (sym) {
+        if (p.j >= b0 && p.j < b1 && P.symmetric(src.rec(p.j))) {
+          if (p.j < i) continue; /* taken by j */
+          once = true;
+        }
+      }
       if (!FormPair<DIM, Source, Kernel, Pass>(src, K, kappa2, wantW, xi, hi, si, p)) continue;
+      if constexpr (sym) {
+        if (once) {
+          pairs += 2;
+          P.pairSym(i, p, L, acc[p.j - b0]);
+          continue;
+        }
+      }
       pairs++;
       P.pair(i, p, L);
       if constexpr (Pass::kStop) {
         if (P.done(L)) break;
       }
     }
+    if constexpr (sym) P.addSym(L, acc[i - b0]);
     if constexpr (HasWalls<Pass>::value) {
       if (woff && woff[i + 1] > woff[i] && P.walls(i, L)) {
         /* a copy goes to the out-of-line walk: had L's own address escaped, the compiler would keep
