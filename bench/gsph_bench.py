@@ -66,8 +66,9 @@ def line(name, s, base=None, cores=1):
     eff = ""
     if base is not None:
         eff = "  efficiency %5.1f%%" % (100.0 * perf["particle_steps_per_second"] / (cores * base))
-    print("%-34s N %8d  steps %4d  %9.3e particle-steps/s  %9.3e pairs/s  %6.0f B/particle%s" % (
-        name, s["particles"], s["steps"], perf["particle_steps_per_second"], perf["pair_interactions_per_second"],
+    once = 100.0 * perf.get("pair_interactions_once", 0) / max(1, perf["pair_interactions"])
+    print("%-34s N %8d  steps %4d  %9.3e particle-steps/s  %9.3e pairs/s (%3.0f%% once)  %6.0f B/particle%s" % (
+        name, s["particles"], s["steps"], perf["particle_steps_per_second"], perf["pair_interactions_per_second"], once,
         perf["memory_per_particle_bytes"], eff))
     sys.stdout.flush()
     return perf["particle_steps_per_second"]

@@ -21,12 +21,12 @@ if(GSPH_SANITIZE)
 else()
   set(GSPH_REGRESSION_TESTS dambreak2d hydrostatic collapse2d collapse2d_mohrcoulomb soil_collapse2d soil_at_rest shapes soil_collapse_2d3d elastic_beam3d elastic_beam2d
       oscillating_plate oscillating_plate3d vertical_cut cohesive_collapse periodic infinite_slope slope_fos slope3d
-      refine body_force rigid_motion floating_box footing passive_pressure interface_friction cutting_blade cutting_blade3d parallel_equivalence skin_independence restart crash_safety output viewers malloc_dump bad_input arguments examples ts_types default_case help)
+      refine body_force rigid_motion floating_box footing passive_pressure interface_friction cutting_blade cutting_blade3d parallel_equivalence skin_independence pair_once restart crash_safety output viewers malloc_dump bad_input arguments examples ts_types default_case help)
 endif()
 # The suite runs with ctest -j (tools/gsph-build): each test works in its own directory, and a test
 # that runs 2 ranks or 2 threads at once takes 2 of ctest's slots (PROCESSORS), so that no core is
 # oversubscribed by two tests; the longest tests start first (COST, seconds measured on 2 cores).
-set(GSPH_TWO_CORE_TESTS shapes soil_collapse_2d3d periodic slope3d elastic_beam3d parallel_equivalence skin_independence refine restart body_force rigid_motion footing
+set(GSPH_TWO_CORE_TESTS shapes soil_collapse_2d3d periodic slope3d elastic_beam3d parallel_equivalence skin_independence pair_once refine restart body_force rigid_motion footing
     cutting_blade cutting_blade3d interface_friction floating_box crash_safety viewers malloc_dump output bad_input sanitizer_mpi examples)
 set(GSPH_TEST_COST oscillating_plate3d 217 elastic_beam3d 212 vertical_cut 132 oscillating_plate 114 cutting_blade3d 109
     slope_fos 94 refine 89 slope3d 83 soil_collapse_2d3d 71 bad_input 65 elastic_beam2d 54 examples 47 soil_at_rest 47 floating_box 45)

@@ -68,7 +68,7 @@ PetscErrorCode SPHWriteSummary(SPH sph, const char file[])
   PetscMPIInt    rank, size;
   PetscLogDouble now;
   PetscReal      front = 0;
-  PetscInt64     pairs = 0, calls = sph->rhs_calls;
+  PetscInt64     pairs = 0, pairs_once = 0, calls = sph->rhs_calls;
   struct rusage  ru;
   PetscReal      rss = 0, grss = 0;
 
@@ -79,6 +79,7 @@ PetscErrorCode SPHWriteSummary(SPH sph, const char file[])
   PetscCall(SPHPrepareStep_Private(sph));
   if (dg.nmoving) PetscCall(SPHComputeFront(sph, 0, &front));
   PetscCallMPI(MPI_Allreduce(&sph->pairs, &pairs, 1, MPIU_INT64, MPI_SUM, comm));
+  PetscCallMPI(MPI_Allreduce(&sph->pairs_once, &pairs_once, 1, MPIU_INT64, MPI_SUM, comm));
   getrusage(RUSAGE_SELF, &ru);
   rss = (PetscReal)ru.ru_maxrss * 1024.0;
   PetscCall(MPIU_Allreduce(&rss, &grss, 1, MPIU_REAL, MPIU_SUM, comm));
@@ -201,8 +202,8 @@ PetscErrorCode SPHWriteSummary(SPH sph, const char file[])
       fprintf(fp, "]}},\n");
     }
     PetscCall(SPHRigidWriteSummary_Private(sph, fp));
-    fprintf(fp, "  \"performance\": {\"wall_time\": %.6g, \"rhs_evaluations\": %lld, \"pair_interactions\": %lld, \"particle_steps_per_second\": %.6g, \"pair_interactions_per_second\": %.6g, \"peak_rss_bytes\": %.6g, \"memory_per_particle_bytes\": %.6g, \"rebuilds\": %d,\n    \"memory\": {", (double)wall, (long long)calls,
-            (long long)pairs, wall > 0 ? (double)dg.nglobal * (double)sph->step / (double)wall : 0.0, wall > 0 ? (double)pairs / (double)wall : 0.0, (double)grss, dg.nglobal ? (double)grss / dg.nglobal : 0.0, (int)sph->nrebuild);
+    fprintf(fp, "  \"performance\": {\"wall_time\": %.6g, \"rhs_evaluations\": %lld, \"pair_interactions\": %lld, \"pair_interactions_once\": %lld, \"particle_steps_per_second\": %.6g, \"pair_interactions_per_second\": %.6g, \"peak_rss_bytes\": %.6g, \"memory_per_particle_bytes\": %.6g, \"rebuilds\": %d,\n    \"memory\": {", (double)wall, (long long)calls,
+            (long long)pairs, (long long)pairs_once, wall > 0 ? (double)dg.nglobal * (double)sph->step / (double)wall : 0.0, wall > 0 ? (double)pairs / (double)wall : 0.0, (double)grss, dg.nglobal ? (double)grss / dg.nglobal : 0.0, (int)sph->nrebuild);
     PetscReal accounted = 0;
     for (const auto &r : mem) {
       fprintf(fp, "\"%s\": %.6g, ", r.first, (double)r.second);

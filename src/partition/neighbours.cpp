@@ -509,9 +509,10 @@ static void ThreadSplitByCost(SPH sph, PetscInt nt)
   sph->thr_split[0] = 0;
   double   acc = 0;
   PetscInt t   = 1;
-  for (size_t b = 0; b < cost.size() && t < nt; b++) { /* boundaries at multiples of SPH_PAIR_BLOCK (of 8: no rate row shared by two threads' cache lines) */
+  const size_t        pb = (size_t)SPHPairBlock(n);
+  for (size_t b = 0; b < cost.size() && t < nt; b++) { /* boundaries at multiples of SPHPairBlock (of 8: no rate row shared by two threads' cache lines) */
     acc += cost[b];
-    if (((b + 1) * 8) % SPH_PAIR_BLOCK && b + 1 < cost.size()) continue;
+    if (((b + 1) * 8) % pb && b + 1 < cost.size()) continue;
     while (t < nt && acc * nt >= total * t) sph->thr_split[t++] = PetscMin(n, (PetscInt)(b + 1) * 8);
   }
   sph->thr_time.assign((size_t)nt, 0.0);

@@ -285,7 +285,9 @@ struct FluidPass {
     return true;
   }
   /* the pair's pressure and viscous acceleration of i: s x_ij */
-  PetscReal Momentum(const gsph::Pair<DIM> &p, const Local &L) const
+  PetscReal Momentum(const gsph::Pair<DIM> &p, const Local &L) const { return p.rec[Q_M] * MomentumTerm(p, L); }
+  /* the same over m_j, symmetric in i and j: -(P_i/rho_i^2 + P_j/rho_j^2 + Pi_ij) F_ij */
+  PetscReal MomentumTerm(const gsph::Pair<DIM> &p, const Local &L) const
   {
     const PetscReal *qi = L.qi, *qj = p.rec;
     const PetscReal  rhoj = qj[Q_RHO], hij = p.hij;
@@ -294,7 +296,53 @@ struct FluidPass {
     /* computed for every pair and selected: approaching or not is a coin toss for the branch predictor */
     const PetscReal Pi = ArtificialViscosity(alpha, beta, 0.5 * (L.ci + qj[Q_C]), 0.5 * (L.rhoi + rhoj), hij, ver, p.r2, true);
     const PetscReal pt = L.pri + qj[Q_PR] + (ver < 0 ? Pi : 0.0);
-    return -qj[Q_M] * pt * p.F;
+    return -pt * p.F;
+  }
+  /* The kick and the drift take a pair once inside a block (traverse.h, kSym) between particles of
+     fluid bodies. The momentum term is m_j t x_ij with t = -(P_i/rho_i^2 + P_j/rho_j^2 + Pi_ij) F_ij,
+     symmetric in i and j, so m_i a_ij = -m_j a_ji. The continuity term, m_j (v_i - v_j).x_ij F_ij, is
+     the same for j with m_i; the density diffusion's, delta h c V_j (-2 F) ((rho_j - rho_i) -
+     rho0/c0^2 g.(x_j - x_i)), changes sign for j, with V_i and j's body's rho0/c0^2. */
+  static constexpr bool kSym = PHASE == SPH_RATES_KICK || PHASE == SPH_RATES_DRIFT;
+  struct Sym {
+    PetscReal a[3], drho;
+    void      zero()
+    {
+      if constexpr (PHASE == SPH_RATES_KICK) a[0] = a[1] = a[2] = 0;
+      else drho = 0;
+    }
+  };
+  bool symmetric(const PetscReal *qj) const { return qj[Q_KIND] == (PetscReal)SPH_BODY_FLUID; }
+  void addSym(Local &L, const Sym &si) const
+  {
+    if constexpr (PHASE == SPH_RATES_KICK) {
+      for (PetscInt d = 0; d < DIM; d++) L.acc[d] += si.a[d];
+    } else L.drho += si.drho;
+  }
+  void pairSym(PetscInt, const gsph::Pair<DIM> &p, Local &L, Sym &sj) const
+  {
+    const PetscReal *qi = L.qi, *qj = p.rec;
+    const PetscReal  mi = qi[Q_M], mj = qj[Q_M], Fij = p.F;
+    if constexpr (PHASE == SPH_RATES_DRIFT) {
+      PetscReal vr = 0;
+      for (PetscInt d = 0; d < DIM; d++) vr += (qi[Q_V + d] - qj[Q_V + d]) * p.r[d];
+      L.drho += mj * vr * Fij;
+      sj.drho += mi * vr * Fij;
+      if (delta > 0) {
+        PetscReal gx = 0;
+        for (PetscInt d = 0; d < DIM; d++) gx -= g[d] * p.r[d]; /* g.(x_j - x_i) */
+        const SPHBodyParams *bj = &bp[B[p.j]];
+        const PetscReal      s  = delta * p.hij * 0.5 * (L.ci + qj[Q_C]) * (-2.0 * Fij), drj = qj[Q_RHO] - L.rhoi;
+        L.drho += s * RecordVolume<PHASE>(qj) * (drj - L.dcoef * gx);
+        sj.drho -= s * RecordVolume<PHASE>(qi) * (drj - bj->rho0 / (bj->c0 * bj->c0) * gx);
+      }
+      return;
+    }
+    const PetscReal t = MomentumTerm(p, L);
+    for (PetscInt d = 0; d < DIM; d++) {
+      L.acc[d] += mj * t * p.r[d];
+      sj.a[d] -= mi * t * p.r[d];
+    }
   }
   void pair(PetscInt, const gsph::Pair<DIM> &p, Local &L) const
   {
@@ -896,7 +944,7 @@ static gsph::SweepResult RatesPhase(SPH sph, const Kernel K, PetscReal t, PetscR
 
 static gsph::SweepResult Rates(SPH sph, PetscReal t, PetscInt phase, PetscReal *F)
 {
-  gsph::SweepResult res = {0, 0};
+  gsph::SweepResult res = {0, 0, 0};
   gsph::WithKernel(sph, [&](auto K, auto D) {
     constexpr int DIM = decltype(D)::value;
     if (phase == SPH_RATES_KICK) res = RatesPhase<decltype(K), DIM, SPH_RATES_KICK>(sph, K, t, F);
@@ -941,6 +989,7 @@ PetscErrorCode SPHComputeRates_Private(SPH sph, PetscReal t, const PetscReal *u,
   if (phase == SPH_RATES_ALL || phase == SPH_RATES_KICK) sph->amax = PetscSqrtReal(res.max);
   if (phase == SPH_RATES_ALL || phase == SPH_RATES_KICK) { /* a Verlet step's kick and drift together make one interaction per pair */
     sph->pairs += pairs;
+    sph->pairs_once += res.once;
     sph->rhs_calls++;
   }
   PetscCall(PetscLogFlops((phase == SPH_RATES_ALL ? 60.0 : 30.0) * (PetscLogDouble)pairs));

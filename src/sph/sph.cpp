@@ -95,6 +95,7 @@ PetscErrorCode SPHCreate(MPI_Comm comm, SPH *out)
   sph->delta               = 0.1;
   sph->skin                = 0.1;
   sph->nbr_classes         = PETSC_TRUE;
+  sph->pair_once           = PETSC_TRUE;
   sph->end_time            = -1;
   sph->max_steps           = PETSC_MAX_INT;
   sph->sort_interval       = 25;
@@ -378,6 +379,7 @@ static PetscErrorCode SPHSetFromOptions_Read(SPH sph)
   PetscOptionsHeadBegin(PetscOptionsObject, "Parallel and neighbour search");
   PetscCall(PetscOptionsReal("-sph_skin", "Neighbour search margin as a fraction of the support radius [-]", "None", sph->skin, &sph->skin, NULL));
   PetscCheck(sph->skin > 0 && sph->skin <= 1, comm, PETSC_ERR_ARG_OUTOFRANGE, "-sph_skin %g is outside (0, 1]", (double)sph->skin);
+  PetscCall(PetscOptionsBool("-sph_pair_once", "Pair loops take a pair once where both particles lie in the same block of 256-1024 consecutive owned particles (antisymmetric terms, added to both); false: every pair from each side (the same results to round-off, slower)", "None", sph->pair_once, &sph->pair_once, NULL));
   PetscCall(PetscOptionsBool("-sph_neighbour_classes", "Neighbour search with one cell grid per class of smoothing length when h varies by 1.5x or more (refinement); false: one grid of the largest h for every particle", "None", sph->nbr_classes, &sph->nbr_classes, NULL));
   PetscCall(PetscOptionsInt("-sph_sort_interval", "Steps between re-sorts of the particles in Morton order", "None", sph->sort_interval, &sph->sort_interval, NULL));
   PetscCheck(sph->sort_interval >= 1, comm, PETSC_ERR_ARG_OUTOFRANGE, "-sph_sort_interval %" PetscInt_FMT " must be >= 1", sph->sort_interval);

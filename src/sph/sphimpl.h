@@ -221,6 +221,7 @@ struct _p_SPH {
   DM        sw;
   TS        ts;
   PetscReal time, dt, amax;
+  PetscBool pair_once; /* -sph_pair_once: passes with kSym take in-block pairs once (src/sph/traverse.h) */
   PetscReal dt_next; /* the step the skin test of SPHPrepareStep_Private computed (SPHStep takes it; < 0: none) */
   PetscInt  step;
   PetscInt  nlocal_ts;        /* local size the TS work vectors were made for (-1 none) */
@@ -253,6 +254,7 @@ struct _p_SPH {
   PetscInt64 nbr_candidates;  /* ... particles of the scanned cells */
   std::vector<PetscReal> fieldbuf; /* SPHGetParticleField buffer */
   PetscInt64 pairs;           /* pair interactions inside the support, accumulated over RHS calls */
+  PetscInt64 pairs_once;      /* of them, those the kick took once for both particles (-sph_pair_once) */
   PetscInt64 rhs_calls;
 
   PetscBool options_strict;    /* -sph_options_strict: SPHSetUp refuses options nothing read */
@@ -398,7 +400,7 @@ static inline uint64_t SPHCellKey(PetscInt dim, const PetscInt c[3])
 
 /* The owned particles [*i0, *i1) of the calling thread of an OpenMP parallel region over n of them:
    the split of the list build or the last balance (sph->thr_split: contiguous ranges of equal
-   pair-loop time, in multiples of SPH_PAIR_BLOCK particles; src/partition/neighbours.cpp) where it
+   pair-loop time, in multiples of SPHPairBlock particles; src/partition/neighbours.cpp) where it
    was made for this many threads and particles, otherwise equal counts.
    Every threaded loop over the owned particles takes its share from here, so that a thread
    touches the same particles' state, records and rates in every loop of every step and their cache
@@ -406,10 +408,20 @@ static inline uint64_t SPHCellKey(PetscInt dim, const PetscInt c[3])
    one each loop moved most lines to the other core (at 2 threads the record pack took 3.9x its
    CPU time of 1 thread, the drift's pair loop 1.46x). Per particle the work is the same, so the
    results do not depend on the split. */
-/* The blocks of owned particles [k SPH_PAIR_BLOCK, (k + 1) SPH_PAIR_BLOCK) inside which a pass with
+/* The blocks of n owned particles [k b, (k + 1) b), b = SPHPairBlock(n), inside which a pass with
    Pass::kSym takes each pair once (src/sph/traverse.h). The threads' shares start at multiples of
-   it, so the blocks, and the summation order, do not depend on the number of threads or the split. */
-#define SPH_PAIR_BLOCK 256
+   b, so the blocks, and the summation order, do not depend on the number of threads or the split.
+   b is the largest of 256, 512 and 1024 that leaves at least 32 blocks: larger blocks take more of
+   the pairs once (2D dam break 81% at 256, 91% at 1024; 3D 37% and 54%), smaller ones let the
+   threads' shares balance on small cases (the 6,218 particles of the bar collapse in blocks of 1024
+   ran 2 threads at 78% of 1 thread's speed against 91% in blocks of 256). */
+#define SPH_PAIR_BLOCK_MAX 1024
+static inline PetscInt SPHPairBlock(PetscInt n)
+{
+  PetscInt b = SPH_PAIR_BLOCK_MAX;
+  while (b > 256 && n < 32 * b) b /= 2;
+  return b;
+}
 
 static inline void SPHThreadRange(SPH sph, PetscInt n, PetscInt *i0, PetscInt *i1)
 {
@@ -419,7 +431,7 @@ static inline void SPHThreadRange(SPH sph, PetscInt n, PetscInt *i0, PetscInt *i
     *i1 = sph->thr_split[t + 1];
     return;
   }
-  const PetscInt c = ((n + nt - 1) / nt + SPH_PAIR_BLOCK - 1) / SPH_PAIR_BLOCK * SPH_PAIR_BLOCK; /* equal shares, whole blocks */
+  const PetscInt b = SPHPairBlock(n), c = ((n + nt - 1) / nt + b - 1) / b * b; /* equal shares, whole blocks */
   *i0 = PetscMin(n, t * c);
   *i1 = PetscMin(n, (t + 1) * c);
 }

@@ -23,7 +23,7 @@
      };
 
    A pass whose pair terms are antisymmetric (m_i a_ij = -m_j a_ji: the kick's momentum) may take
-   each pair once where both particles lie in the same block of SPH_PAIR_BLOCK owned particles
+   each pair once where both particles lie in the same block of SPHPairBlock(n) owned particles
    (Pass::kSym, optional):
        static constexpr bool kSym;
        struct Sym { void zero(); ... };               // j's sums from the pairs its block's earlier particles took
@@ -31,7 +31,8 @@
        void pairSym(PetscInt i, const Pair<DIM> &, Local &, Sym &sj);  // i's share into Local, j's into sj
        void addSym(Local &, const Sym &si);           // i's Sym into its sums, after its own walk
    The lower index takes the pair and the higher skips it before any geometry. Pairs across blocks,
-   with ghosts and with particles that are not symmetric() stay one-sided.
+   with ghosts and with particles that are not symmetric() stay one-sided; -sph_pair_once false makes
+   every pair one-sided (the test of pairSym against pair: the same states to round-off).
 
    OpenMP threads share the owned particles (contiguous ranges of equal work, SPHThreadRange), each with
    its own copy of the pass (so a pass holds parameters and output pointers, not shared mutable
@@ -85,6 +86,7 @@ struct Pair {
 struct SweepResult {
   PetscReal  max;   /* max over particles of Pass::finish */
   PetscInt64 pairs; /* accepted pairs inside the support */
+  PetscInt64 once;  /* of them, those taken once for both particles (Pass::kSym; counted twice, as in pairs) */
 };
 
 /* A pass may ask for a walk of a particle's wall neighbours apart (Pass::kWalls, optional): after
@@ -161,21 +163,21 @@ __attribute__((noinline)) static void WalkWalls(const Source &src, const Kernel 
 /* The walk of the owned particles [i0, i1), out of line: its registers are its own, apart from the
    parallel region's bookkeeping (the share, the timing). */
 template <int DIM, class Source, class Kernel, class Pass>
-__attribute__((noinline)) static SweepResult Sweep(const Source src, const Kernel K, const Pass &pass, PetscInt i0, PetscInt i1, const PetscInt *off, const PetscInt *nb, const PetscInt *woff, const PetscInt *wb, PetscReal kappa2, bool wantW)
+__attribute__((noinline)) static SweepResult Sweep(const Source src, const Kernel K, const Pass &pass, PetscInt i0, PetscInt i1, const PetscInt *off, const PetscInt *nb, const PetscInt *woff, const PetscInt *wb, PetscReal kappa2, bool wantW, bool once_on, PetscInt blk)
 {
   /* its own copy of the pass: its parameters are then locals of the loop, which the compiler keeps
      in registers (through a shared reference it reloads them for every pair) */
   Pass           P    = pass;
   PetscReal      vmax = Pass::kMax0;
-  PetscInt64     pairs = 0;
+  PetscInt64     pairs = 0, once_pairs = 0;
   constexpr bool sym = HasSym<Pass>::value;
-  typename SymOf<Pass, sym>::type acc[sym ? SPH_PAIR_BLOCK : 1]; /* kSym: the shares of the block's particles from its earlier ones */
+  typename SymOf<Pass, sym>::type acc[sym ? SPH_PAIR_BLOCK_MAX : 1]; /* kSym: the shares of the block's particles from its earlier ones */
   PetscInt       b0 = i0, b1 = i0; /* kSym: the block of i, [b0, b1) */
   for (PetscInt i = i0; i < i1; i++) {
     if constexpr (sym) {
       if (i >= b1) {
         b0 = i;
-        b1 = PetscMin(i1, (i / SPH_PAIR_BLOCK + 1) * SPH_PAIR_BLOCK);
+        b1 = PetscMin(i1, (i / blk + 1) * blk);
         for (PetscInt k = 0; k < b1 - b0; k++) acc[k].zero();
       }
     }
@@ -189,7 +191,7 @@ __attribute__((noinline)) static SweepResult Sweep(const Source src, const Kerne
       if (!P.accept(i, p.j)) continue;
       bool once = false;
       if constexpr (sym) {
-        if (p.j >= b0 && p.j < b1 && P.symmetric(src.rec(p.j))) {
+        if (once_on && p.j >= b0 && p.j < b1 && P.symmetric(src.rec(p.j))) {
           if (p.j < i) continue; /* taken by j */
           once = true;
         }
@@ -198,6 +200,7 @@ __attribute__((noinline)) static SweepResult Sweep(const Source src, const Kerne
       if constexpr (sym) {
         if (once) {
           pairs += 2;
+          once_pairs += 2;
           P.pairSym(i, p, L, acc[p.j - b0]);
           continue;
         }
@@ -221,7 +224,7 @@ __attribute__((noinline)) static SweepResult Sweep(const Source src, const Kerne
     const PetscReal v = P.finish(i, L); /* once: PetscMax is a macro that evaluates its arguments twice */
     vmax              = PetscMax(vmax, v);
   }
-  return SweepResult{vmax, pairs};
+  return SweepResult{vmax, pairs, once_pairs};
 }
 
 template <int DIM, class Source, class Kernel, class Pass>
@@ -233,20 +236,21 @@ static inline SweepResult Traverse(SPH sph, const Source src, const Kernel K, co
   const PetscReal  kappa2 = sph->kernel.kappa * sph->kernel.kappa;
   const bool       wantW  = pass.wantsW();
   PetscReal        vmax   = Pass::kMax0;
-  PetscInt64       pairs  = 0;
+  PetscInt64       pairs = 0, once = 0;
 
   if (HasWalls<Pass>::value && sph->nbr_woff.empty()) woff = NULL; /* no wall body */
-#pragma omp parallel reduction(max : vmax) reduction(+ : pairs)
+#pragma omp parallel reduction(max : vmax) reduction(+ : pairs, once)
   {
     const double t0 = omp_get_wtime();
     PetscInt     i0, i1;
     SPHThreadRange(sph, n, &i0, &i1); /* the thread's own particles, balanced by time */
-    const SweepResult r = Sweep<DIM, Source, Kernel, Pass>(src, K, pass, i0, i1, off, nb, woff, wb, kappa2, wantW);
+    const SweepResult r = Sweep<DIM, Source, Kernel, Pass>(src, K, pass, i0, i1, off, nb, woff, wb, kappa2, wantW, sph->pair_once, SPHPairBlock(n));
     vmax                = PetscMax(vmax, r.max);
     pairs += r.pairs;
+    once += r.once;
     if (sph->thr_time.size() == (size_t)omp_get_num_threads()) sph->thr_time[omp_get_thread_num()] += omp_get_wtime() - t0; /* for SPHThreadBalance_Private */
   }
-  return SweepResult{vmax, pairs};
+  return SweepResult{vmax, pairs, once};
 }
 
 /* The kernel and the dimension of the case, chosen once for a sweep: fn(kernel, dim) with dim a

@@ -966,6 +966,51 @@ def test_skin_independence():
                 fail("%s, %s differs from skin 0.06 beyond round-off: the trajectory depends on when the lists are rebuilt" % (name, label))
 
 
+def test_pair_once():
+    """The kick and the drift take a pair once where both particles lie in one block of 256-1024 owned
+    particles (src/sph/traverse.h, Pass::kSym): the lower index adds the antisymmetric terms to both.
+    Against every pair taken from each side (-sph_pair_once false) the states agree to round-off, for
+    a fluid with density diffusion and gravity (2D, 3D), an elastic solid with artificial stress and
+    hourglass control, Drucker-Prager soil against walls (2 ranks: pairs with ghosts stay one-sided),
+    3D soil and a half-refined soil (pairs of unequal masses and smoothing lengths); both count the
+    same pairs, and many of them are taken once."""
+    cases = [("dambreak2d.yaml", ["-sph_dp", "0.0146", "-sph_dt", "3e-4", "-sph_max_steps", "300"], 0.584, 1000.0, 1),
+             ("dambreak3d.yaml", ["-sph_dp", "0.0146", "-sph_dt", "3e-4", "-sph_max_steps", "60"], 0.584, 1000.0, 1),
+             ("oscillating_plate2d.yaml", ["-sph_dp", "0.004", "-sph_dt", "2e-5", "-sph_max_steps", "300"], 0.26, 1000.0, 1),
+             ("aluminium_bars2d.yaml", ["-sph_dp", "0.004", "-sph_dt", "1e-5", "-sph_max_steps", "400"], 0.2, 2650.0, 2),
+             ("soil_collapse3d.yaml", ["-sph_dp", "0.02", "-sph_dt", "5e-5", "-sph_max_steps", "100"], 0.2, 1850.0, 1),
+             # half of the bars split at the start: pairs of unequal masses and smoothing lengths; a thin
+             # skin rebuilds (and re-sorts) often, so that daughters and coarse particles share blocks
+             ("aluminium_bars2d.yaml", ["-sph_dp", "0.004", "-bars_refine", "region", "-bars_refine_box", "0.1,0,0.2,0.1",
+                                        "-sph_dt", "1e-5", "-sph_max_steps", "300", "-sph_skin", "0.002", "-sph_sort_interval", "1"], 0.2, 2650.0, 1)]
+    for name, args, L, rho0, ranks in cases:
+        base = args + ["-sph_end_time", "1", "-sph_output_interval", "10", "-sph_output_format", "hdf5", "-sph_monitor", "0"]
+        res, perf = {}, {}
+        for once in ("true", "false"):
+            d = fresh("once_%s_%d_%s" % (name.split(".")[0], len(args), once))
+            s = os.path.join(d, "summary.json")
+            run(case(name) + base + ["-sph_pair_once", once, "-sph_output_dir", d, "-sph_summary", s], ranks=ranks)
+            res[once] = state_by_id(last_h5(d))
+            perf[once] = summary(s)["performance"]
+        (ids0, x0, v0, r0, t0), (ids, x, v, rho, t) = res["false"], res["true"]
+        p1, p0 = perf["true"], perf["false"]
+        frac = p1["pair_interactions_once"] / max(1, p1["pair_interactions"])
+        if p1["pair_interactions"] != p0["pair_interactions"] or p0["pair_interactions_once"] != 0:
+            fail("%s: pairs %d taken once %d against %d, %d one-sided: the loops do not count the same pairs" % (
+                name, p1["pair_interactions"], p1["pair_interactions_once"], p0["pair_interactions"], p0["pair_interactions_once"]))
+        if frac < 0.25:  # about 80% in 2D, 40-60% in 3D at these sizes (blocks of 256)
+            fail("%s: only %.0f%% of the pairs taken once: the test tests little" % (name, 100 * frac))
+        if not np.array_equal(ids, ids0) or t != t0:
+            fail("%s: other particles or another final time" % name)
+        dx = np.max(np.abs(x - x0)) / L
+        dv = np.max(np.abs(v - v0)) / max(1e-30, np.max(np.abs(v0)))
+        dr = np.max(np.abs(rho - r0)) / rho0
+        print("%-24s %d rank(s)  %3.0f%% of %d pairs once  max |dx|/L %.2e  max |dv|/|v|max %.2e  max |drho|/rho0 %.2e" % (
+            name, ranks, 100 * frac, p1["pair_interactions"], dx, dv, dr))
+        if dx > 1e-12 or dv > 1e-9 or dr > 1e-12:
+            fail("%s: pairs taken once differ from pairs taken from both sides beyond round-off" % name)
+
+
 def refine_fields(f):
     """(ids, position, mass, level, mother, plastic strain, body, time) of an HDF5 output, by id."""
     with h5py.File(f, "r") as h:
