@@ -248,6 +248,32 @@ struct WallReaction {
 };
 
 /* Fluid particles: continuity, momentum with pressure and artificial viscosity, delta-SPH. */
+/* What a particle of a block gets from the pairs its block's earlier particles took once
+   (traverse.h, kSym), the least each phase needs: the block's buffer of them is on the walk's stack
+   and in its cache beside the records. */
+template <int DIM>
+struct SymAcc { /* the kicks: the acceleration */
+  PetscReal a[DIM];
+  void      zero()
+  {
+    for (PetscInt d = 0; d < DIM; d++) a[d] = 0;
+  }
+};
+struct SymRho { /* the fluid drift: the density rate */
+  PetscReal drho;
+  void      zero() { drho = 0; }
+};
+template <int DIM>
+struct SymGrad { /* the solid drift: the velocity gradient, the correction matrix, the density rate */
+  PetscReal L[DIM][DIM], G[DIM][DIM], drho;
+  void      zero()
+  {
+    for (PetscInt x = 0; x < DIM; x++)
+      for (PetscInt y = 0; y < DIM; y++) L[x][y] = G[x][y] = 0;
+    drho = 0;
+  }
+};
+
 template <int DIM, int PHASE>
 struct FluidPass {
   static constexpr bool      kF = true, kStop = false;
@@ -304,14 +330,7 @@ struct FluidPass {
      the same for j with m_i; the density diffusion's, delta h c V_j (-2 F) ((rho_j - rho_i) -
      rho0/c0^2 g.(x_j - x_i)), changes sign for j, with V_i and j's body's rho0/c0^2. */
   static constexpr bool kSym = PHASE == SPH_RATES_KICK || PHASE == SPH_RATES_DRIFT;
-  struct Sym {
-    PetscReal a[3], drho;
-    void      zero()
-    {
-      if constexpr (PHASE == SPH_RATES_KICK) a[0] = a[1] = a[2] = 0;
-      else drho = 0;
-    }
-  };
+  using Sym = std::conditional_t<PHASE == SPH_RATES_KICK, SymAcc<DIM>, SymRho>;
   bool symmetric(const PetscReal *qj) const { return qj[Q_KIND] == (PetscReal)SPH_BODY_FLUID; }
   void addSym(Local &L, const Sym &si) const
   {
@@ -336,12 +355,12 @@ struct FluidPass {
         L.drho += s * RecordVolume<PHASE>(qj) * (drj - L.dcoef * gx);
         sj.drho -= s * RecordVolume<PHASE>(qi) * (drj - bj->rho0 / (bj->c0 * bj->c0) * gx);
       }
-      return;
-    }
-    const PetscReal t = MomentumTerm(p, L);
-    for (PetscInt d = 0; d < DIM; d++) {
-      L.acc[d] += mj * t * p.r[d];
-      sj.a[d] -= mi * t * p.r[d];
+    } else {
+      const PetscReal t = MomentumTerm(p, L);
+      for (PetscInt d = 0; d < DIM; d++) {
+        L.acc[d] += mj * t * p.r[d];
+        sj.a[d] -= mi * t * p.r[d];
+      }
     }
   }
   void pair(PetscInt, const gsph::Pair<DIM> &p, Local &L) const
@@ -583,18 +602,7 @@ struct SolidPass {
      R = x_ij (x) x_ij F_ij: L_i += V_j T, L_j += V_i T, G_i -= V_j R, G_j -= V_i R, and the density
      rates m_j and m_i times -tr T. Walls keep their pairs one-sided (their rates are not formed). */
   static constexpr bool kSym = PHASE == SPH_RATES_KICK || PHASE == SPH_RATES_DRIFT;
-  struct Sym {
-    PetscReal a[3], L[DIM][DIM], G[DIM][DIM], drho;
-    void      zero()
-    {
-      if constexpr (PHASE == SPH_RATES_KICK) a[0] = a[1] = a[2] = 0;
-      else {
-        for (PetscInt x = 0; x < DIM; x++)
-          for (PetscInt y = 0; y < DIM; y++) L[x][y] = G[x][y] = 0;
-        drho = 0;
-      }
-    }
-  };
+  using Sym = std::conditional_t<PHASE == SPH_RATES_KICK, SymAcc<DIM>, SymGrad<DIM>>;
   bool symmetric(const PetscReal *qj) const { return qj[Q_KIND] != (PetscReal)SPH_BODY_WALL; }
   void addSym(Local &L, const Sym &si) const
   {
@@ -632,22 +640,22 @@ struct SolidPass {
       }
       L.drho += mj * vr * p.F;
       sj.drho += mi * vr * p.F;
-      return;
-    }
-    PetscReal t[3];
-    MomentumTerm(p, L, t);
-    if (xi > 0 && L.bi->kind == SPH_BODY_SOLID && qj[Q_KIND] == (PetscReal)SPH_BODY_SOLID) {
-      const PetscReal *Hi = qi + lay.grad, *Hj = qj + lay.grad, *uj = qj + lay.u;
-      const PetscReal  s = xi * (L.bi->G + qj[lay.gsh]) / (L.rhoi * qj[Q_RHO]) * p.F;
-      for (PetscInt a = 0; a < DIM; a++) {
-        PetscReal e = L.ui[SPH_UOFF(DIM) + a] - uj[a];
-        for (PetscInt b = 0; b < DIM; b++) e -= 0.5 * (Hi[3 * a + b] + Hj[3 * a + b]) * p.r[b];
-        t[a] += s * e;
+    } else {
+      PetscReal t[3];
+      MomentumTerm(p, L, t);
+      if (xi > 0 && L.bi->kind == SPH_BODY_SOLID && qj[Q_KIND] == (PetscReal)SPH_BODY_SOLID) {
+        const PetscReal *Hi = qi + lay.grad, *Hj = qj + lay.grad, *uj = qj + lay.u;
+        const PetscReal  s = xi * (L.bi->G + qj[lay.gsh]) / (L.rhoi * qj[Q_RHO]) * p.F;
+        for (PetscInt a = 0; a < DIM; a++) {
+          PetscReal e = L.ui[SPH_UOFF(DIM) + a] - uj[a];
+          for (PetscInt b = 0; b < DIM; b++) e -= 0.5 * (Hi[3 * a + b] + Hj[3 * a + b]) * p.r[b];
+          t[a] += s * e;
+        }
       }
-    }
-    for (PetscInt a = 0; a < DIM; a++) {
-      L.acc[a] += mj * t[a];
-      sj.a[a] -= mi * t[a];
+      for (PetscInt a = 0; a < DIM; a++) {
+        L.acc[a] += mj * t[a];
+        sj.a[a] -= mi * t[a];
+      }
     }
   }
   void pair(PetscInt, const gsph::Pair<DIM> &p, Local &L) const
