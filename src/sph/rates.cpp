@@ -596,6 +596,20 @@ struct SolidPass {
       t[a] = sr * Fij;
     }
   }
+  /* The hourglass stiffness between solids over m_j, added to t: xi (G_i + G_j)/(rho_i rho_j) F_ij
+     d_ij, d_ij = u_ij - (H_i + H_j)/2 x_ij (antisymmetric: d_ji = -d_ij) */
+  void HourglassTerm(const gsph::Pair<DIM> &p, const Local &L, PetscReal t[3]) const
+  {
+    const PetscReal *qi = L.qi, *qj = p.rec;
+    if (!(xi > 0 && L.bi->kind == SPH_BODY_SOLID && qj[Q_KIND] == (PetscReal)SPH_BODY_SOLID)) return;
+    const PetscReal *Hi = qi + lay.grad, *Hj = qj + lay.grad, *uj = qj + lay.u;
+    const PetscReal  s = xi * (L.bi->G + qj[lay.gsh]) / (L.rhoi * qj[Q_RHO]) * p.F;
+    for (PetscInt a = 0; a < DIM; a++) {
+      PetscReal e = L.ui[SPH_UOFF(DIM) + a] - uj[a];
+      for (PetscInt b = 0; b < DIM; b++) e -= 0.5 * (Hi[3 * a + b] + Hj[3 * a + b]) * p.r[b];
+      t[a] += s * e;
+    }
+  }
   /* The kick and the drift take a pair once inside a block (traverse.h, kSym). The kick's momentum
      terms are antisymmetric (above), and so is the hourglass force, m_j xi (G_i + G_j)/(rho_i rho_j)
      F_ij d_ij with d_ji = -d_ij. The drift's terms share T = (v_j - v_i) (x) x_ij F_ij and
@@ -643,15 +657,7 @@ struct SolidPass {
     } else {
       PetscReal t[3];
       MomentumTerm(p, L, t);
-      if (xi > 0 && L.bi->kind == SPH_BODY_SOLID && qj[Q_KIND] == (PetscReal)SPH_BODY_SOLID) {
-        const PetscReal *Hi = qi + lay.grad, *Hj = qj + lay.grad, *uj = qj + lay.u;
-        const PetscReal  s = xi * (L.bi->G + qj[lay.gsh]) / (L.rhoi * qj[Q_RHO]) * p.F;
-        for (PetscInt a = 0; a < DIM; a++) {
-          PetscReal e = L.ui[SPH_UOFF(DIM) + a] - uj[a];
-          for (PetscInt b = 0; b < DIM; b++) e -= 0.5 * (Hi[3 * a + b] + Hj[3 * a + b]) * p.r[b];
-          t[a] += s * e;
-        }
-      }
+      HourglassTerm(p, L, t);
       for (PetscInt a = 0; a < DIM; a++) {
         L.acc[a] += mj * t[a];
         sj.a[a] -= mi * t[a];
@@ -660,8 +666,8 @@ struct SolidPass {
   }
   void pair(PetscInt, const gsph::Pair<DIM> &p, Local &L) const
   {
-    const PetscReal *qi = L.qi, *qj = p.rec;
-    const PetscReal  Fij = p.F, mj = qj[Q_M], rhoj = qj[Q_RHO], Vj = RecordVolume<PHASE>(qj);
+    const PetscReal *qj = p.rec;
+    const PetscReal  Fij = p.F, mj = qj[Q_M], Vj = RecordVolume<PHASE>(qj);
     if (Frictional(qj, L)) return; /* the wall walk's (FrictionPair) */
     if (PHASE != SPH_RATES_KICK) {
       PetscReal vr = 0;
@@ -675,19 +681,10 @@ struct SolidPass {
       L.drho += mj * vr * Fij;
     }
     if (PHASE == SPH_RATES_ALL || PHASE == SPH_RATES_KICK) {
-      PetscReal ai[3];
-      Momentum(p, L, ai);
-      for (PetscInt a = 0; a < DIM; a++) L.acc[a] += ai[a];
-      if (xi > 0 && L.bi->kind == SPH_BODY_SOLID && qj[Q_KIND] == (PetscReal)SPH_BODY_SOLID) {
-        /* hourglass stiffness: d_ij = u_ij - (H_i + H_j)/2 x_ij */
-        const PetscReal *Hi = qi + lay.grad, *Hj = qj + lay.grad, *uj = qj + lay.u;
-        const PetscReal  s = mj * xi * (L.bi->G + qj[lay.gsh]) / (L.rhoi * rhoj) * Fij;
-        for (PetscInt a = 0; a < DIM; a++) {
-          PetscReal e = L.ui[SPH_UOFF(DIM) + a] - uj[a];
-          for (PetscInt b = 0; b < DIM; b++) e -= 0.5 * (Hi[3 * a + b] + Hj[3 * a + b]) * p.r[b];
-          L.acc[a] += s * e;
-        }
-      }
+      PetscReal t[3];
+      MomentumTerm(p, L, t);
+      HourglassTerm(p, L, t);
+      for (PetscInt a = 0; a < DIM; a++) L.acc[a] += mj * t[a];
     }
   }
   bool walls(PetscInt, Local &L) const

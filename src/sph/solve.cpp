@@ -416,7 +416,6 @@ PetscErrorCode SPHStep(SPH sph)
     PetscCall(SPHPrepareStep_Private(sph));
     if (!was && sph->dt_next > 0) sph->dt = sph->dt_next; /* computed by the skin test from this state */
     else PetscCall(SPHComputeTimeStep(sph, &sph->dt));
-    sph->dt_next = -1;
   }
   if (sph->time + sph->dt > sph->end_time) sph->dt = PetscMax(sph->end_time - sph->time, PETSC_SMALL * sph->dt);
   PetscCall(SPHStateVecGet(sph, &U));

@@ -592,7 +592,6 @@ PetscErrorCode SPHSetUp(SPH sph)
     sph->step        = 0;
     sph->next_output = 0;
     sph->amax        = -1; /* computed from a first rate evaluation in SPHPrepareStep */
-    sph->dt_next     = -1;
   }
   {
     SPHDiagnostics dg;

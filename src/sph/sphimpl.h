@@ -222,7 +222,7 @@ struct _p_SPH {
   TS        ts;
   PetscReal time, dt, amax;
   PetscBool pair_once; /* -sph_pair_once: passes with kSym take in-block pairs once (src/sph/traverse.h) */
-  PetscReal dt_next; /* the step the skin test of SPHPrepareStep_Private computed (SPHStep takes it; < 0: none) */
+  PetscReal dt_next; /* the step the skin test of SPHPrepareStep_Private computed (SPHStep takes it right after that call; <= 0: none) */
   PetscInt  step;
   PetscInt  nlocal_ts;        /* local size the TS work vectors were made for (-1 none) */
   Vec       Ustate;           /* the Vec the state field is placed in for a step (src/sph/solve.cpp); NULL: none yet */
